@@ -1,0 +1,9 @@
+# Every sub-folder with a CMakeLists.txt is one unit (a tool, a component, a
+# test group); they are added in name order.
+file(GLOB _children LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT _children)
+foreach(_c ${_children})
+  if(IS_DIRECTORY ${_c} AND EXISTS ${_c}/CMakeLists.txt)
+    add_subdirectory(${_c})
+  endif()
+endforeach()

@@ -1,0 +1,95 @@
+#pragma once
+// YAML configuration access with errors that name the file and the key.
+//
+// Each module has one Config struct and a `fromYaml(const ConfigNode&)` that
+// reads its keys (defaults = the struct's initializers, which work on EuRoC),
+// validates them, and calls `finish()` so that a misspelt key is an error
+// rather than silently ignored.
+#include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+
+namespace lmsckf {
+
+class ConfigNode {
+ public:
+  /// An empty map (every key absent: all defaults).
+  ConfigNode();
+  ConfigNode(YAML::Node node, std::string source, std::string path);
+
+  /// Loads a YAML file; throws ConfigError naming the file on I/O or syntax errors.
+  static ConfigNode loadFile(const std::string& file);
+  /// Parses YAML text (tests, embedded defaults).
+  static ConfigNode parse(const std::string& yaml_text, const std::string& source = "<string>");
+
+  bool has(const std::string& key) const;
+  /// A sub-map; absent keys give an empty map (all defaults).
+  ConfigNode child(const std::string& key) const;
+
+  /// Reads `key` into `value` if present (keeps the default otherwise).
+  template <typename T>
+  void read(const std::string& key, T& value) const;
+  /// Reads a required key.
+  template <typename T>
+  T require(const std::string& key) const;
+
+  /// Range checks; the message names the key and the allowed range.
+  template <typename T>
+  void readInRange(const std::string& key, T& value, T lo, T hi) const {
+    read(key, value);
+    if (!(value >= lo && value <= hi)) {
+      std::ostringstream os;
+      os << "must be in [" << lo << ", " << hi << "], got " << value;
+      fail(key, os.str());
+    }
+  }
+  /// Reads a string that must be one of `allowed`.
+  void readChoice(const std::string& key, std::string& value, const std::vector<std::string>& allowed) const;
+
+  /// Throws ConfigError for every key of this map that no read() asked for.
+  void finish() const;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  std::string keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& source() const { return source_; }
+  const YAML::Node& raw() const { return node_; }
+
+ private:
+  YAML::Node node_;
+  std::string source_;
+  std::string path_;
+  std::shared_ptr<std::set<std::string>> used_;
+};
+
+template <typename T>
+void ConfigNode::read(const std::string& key, T& value) const {
+  used_->insert(key);
+  if (!node_.IsMap() || !node_[key]) return;
+  const YAML::Node v = node_[key];
+  try {
+    value = v.as<T>();
+  } catch (const YAML::Exception&) {
+    std::ostringstream os;
+    os << "cannot read value '" << YAML::Dump(v) << "' as the expected type";
+    fail(key, os.str());
+  }
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!(value == value)) fail(key, "is NaN");
+  }
+}
+
+template <typename T>
+T ConfigNode::require(const std::string& key) const {
+  if (!has(key)) fail(key, "is required but missing");
+  T value{};
+  read(key, value);
+  return value;
+}
+
+}  // namespace lmsckf

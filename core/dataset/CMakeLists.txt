@@ -1,0 +1,1 @@
+lmsckf_core_library(NAME dataset DEPS lmsckf_common opencv_core opencv_imgcodecs opencv_calib3d)
