@@ -34,6 +34,7 @@ function(lmsckf_gtest)
   cmake_parse_arguments(A "" "NAME;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${A_NAME} ${A_SOURCES})
   target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main lmsckf_warnings)
+  target_include_directories(${A_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${A_NAME} PRIVATE
     LMSCKF_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     LMSCKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
