@@ -1,5 +1,4 @@
-# Every sub-folder with a CMakeLists.txt is one unit (a tool, a component, a
-# test group); they are added in name order.
+# Every sub-folder with a CMakeLists.txt is one test group (mirrors core/).
 file(GLOB _children LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT _children)
 foreach(_c ${_children})

@@ -9,7 +9,7 @@ PKGS=(
   libeigen3-dev libopencv-dev libyaml-cpp-dev
   libgtest-dev googletest libbenchmark-dev
   clang-format clang-tidy
-  iproute2
+  iproute2 gnuplot-nox
 )
 
 missing=()

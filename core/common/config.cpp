@@ -7,7 +7,9 @@ namespace lmsckf {
 ConfigNode::ConfigNode() : ConfigNode(YAML::Node(YAML::NodeType::Map), "<defaults>", "") {}
 
 ConfigNode::ConfigNode(YAML::Node node, std::string source, std::string path)
-    : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)),
+    : node_(std::move(node)),
+      source_(std::move(source)),
+      path_(std::move(path)),
       used_(std::make_shared<std::set<std::string>>()) {}
 
 ConfigNode ConfigNode::loadFile(const std::string& file) {
@@ -34,7 +36,9 @@ ConfigNode ConfigNode::parse(const std::string& yaml_text, const std::string& so
   }
 }
 
-bool ConfigNode::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+bool ConfigNode::has(const std::string& key) const {
+  return node_.IsMap() && node_[key];
+}
 
 ConfigNode ConfigNode::child(const std::string& key) const {
   used_->insert(key);

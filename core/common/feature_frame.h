@@ -9,8 +9,8 @@ namespace lmsckf {
 /// One feature seen in the stereo frame. Normalized coordinates are
 /// undistorted (x/z, y/z) in each camera's own frame.
 struct FeatureObservation {
-  uint64_t id = 0;      ///< unique for the lifetime of the track
-  uint32_t age = 0;     ///< frames this track has been seen (1 = new)
+  uint64_t id = 0;                                     ///< unique for the lifetime of the track
+  uint32_t age = 0;                                    ///< frames this track has been seen (1 = new)
   Eigen::Vector2d xy0_norm = Eigen::Vector2d::Zero();  ///< cam0, normalized
   Eigen::Vector2d uv0_px = Eigen::Vector2d::Zero();    ///< cam0, pixels (distorted image)
   bool has_cam1 = false;                               ///< stereo match found

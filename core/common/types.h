@@ -25,7 +25,11 @@ struct StereoImages {
 
 inline constexpr double kNsToS = 1e-9;
 inline constexpr int64_t kSToNs = 1000000000LL;
-inline double toSeconds(int64_t t_ns) { return static_cast<double>(t_ns) * kNsToS; }
-inline int64_t toNanoseconds(double t_s) { return static_cast<int64_t>(t_s * 1e9 + (t_s >= 0 ? 0.5 : -0.5)); }
+inline double toSeconds(int64_t t_ns) {
+  return static_cast<double>(t_ns) * kNsToS;
+}
+inline int64_t toNanoseconds(double t_s) {
+  return static_cast<int64_t>(t_s * 1e9 + (t_s >= 0 ? 0.5 : -0.5));
+}
 
 }  // namespace lmsckf

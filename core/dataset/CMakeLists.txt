@@ -1,1 +1,1 @@
-lmsckf_core_library(NAME dataset DEPS lmsckf_common opencv_core opencv_imgcodecs opencv_calib3d)
+lmsckf_core_library(NAME dataset DEPS lmsckf_common opencv_core opencv_imgproc opencv_imgcodecs)

@@ -9,7 +9,7 @@
 namespace lmsckf {
 
 struct CameraCalibration {
-  std::string name;                                    ///< "cam0", "cam1"
+  std::string name;                                         ///< "cam0", "cam1"
   Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();  ///< camera in body
   double rate_hz = 20.0;
   CameraModel model;
@@ -18,10 +18,10 @@ struct CameraCalibration {
 struct ImuCalibration {
   Eigen::Isometry3d T_B_I = Eigen::Isometry3d::Identity();  ///< IMU in body
   double rate_hz = 200.0;
-  double gyro_noise_density = 1.6968e-4;   ///< rad/s/sqrt(Hz)
-  double gyro_random_walk = 1.9393e-5;     ///< rad/s^2/sqrt(Hz)
-  double acc_noise_density = 2.0e-3;       ///< m/s^2/sqrt(Hz)
-  double acc_random_walk = 3.0e-3;         ///< m/s^3/sqrt(Hz)
+  double gyro_noise_density = 1.6968e-4;  ///< rad/s/sqrt(Hz)
+  double gyro_random_walk = 1.9393e-5;    ///< rad/s^2/sqrt(Hz)
+  double acc_noise_density = 2.0e-3;      ///< m/s^2/sqrt(Hz)
+  double acc_random_walk = 3.0e-3;        ///< m/s^3/sqrt(Hz)
 };
 
 struct StereoCalibration {

@@ -14,7 +14,7 @@ struct GroundTruthSample {
   int64_t t_ns = 0;
   Eigen::Vector3d p_W_B = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_W_B_hamilton = Eigen::Quaterniond::Identity();  ///< Hamilton: v_W = q * v_B
-  Eigen::Vector3d v_W_B = Eigen::Vector3d::Zero();       ///< only when hasVelocityAndBiases
+  Eigen::Vector3d v_W_B = Eigen::Vector3d::Zero();                     ///< only when hasVelocityAndBiases
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d acc_bias_mps2 = Eigen::Vector3d::Zero();
 };

@@ -1,0 +1,78 @@
+#pragma once
+// Homomorphic filtering in the DCT domain (paper Sec. 3.1, eqs. (1)-(6)):
+//   L = ln(1 + I)                          (eq. 2; the +1 keeps black pixels finite)
+//   F = DCT(L)                             (eq. 3, orthonormal DCT-II of the whole image)
+//   F' = H(u,v) F,  H = (rH - rL)(1 - exp(-c D^2 / D0^2)) + rL      (eq. 4)
+//   h = IDCT(F')                           (eq. 5)
+//   g = exp(h) - 1                         (eq. 6, inverse of the log above)
+// D is the distance from the DCT origin in coefficient-index units of the
+// (even-padded) image: D^2 = u^2 + v^2, u = 0..W-1, v = 0..H-1. Index u is a
+// cosine of u/2 periods across the width, so D0 is a cut-off in "half-cycles
+// per image" and the filter scales with the image (the same D0 means the same
+// relative cut-off at any resolution).
+//
+// Because H = rL * G + rH * (1 - G) with the Gaussian G = exp(-c D^2/D0^2),
+//   h = rH * L - (rH - rL) * LP(L),   LP = IDCT(G .* DCT(L)),
+// and LP is very smooth: in pixels it is a Gaussian blur with symmetric
+// (half-sample, BORDER_REFLECT) boundaries and sigma_x = sqrt(2c) W / (pi D0),
+// sigma_y = sqrt(2c) H / (pi D0). The fast path (FastHomomorphic) computes LP
+// on a grid `s` times coarser (block means of L, small DCT with the same
+// Gaussian, bilinear upsampling) and never transforms the full image.
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "enhance/enhance_config.h"
+
+namespace lmsckf::enhance {
+
+/// H(u,v) of eq. (4); u, v in DCT index units.
+double homomorphicGain(const HomomorphicParams& p, double u, double v);
+
+/// Reference (literal) path: returns h = IDCT(H .* DCT(ln(1+I))) as CV_64F, same
+/// size as `mono8` (CV_8UC1). Odd sizes are padded by one mirrored row/column
+/// (cv::dct needs even sizes) and cropped back.
+cv::Mat homomorphicReferenceLog(const cv::Mat& mono8, const HomomorphicParams& p);
+
+/// Equivalent blur sigmas (pixels) of the Gaussian low-pass part, for a W x H image.
+cv::Point2d lowPassSigmaPx(const HomomorphicParams& p, int width, int height);
+
+/// The grid factor the fast path uses for a W x H image (fast_downsample, or chosen from D0).
+int fastDownsampleFactor(const HomomorphicParams& p, int width, int height);
+
+/// Fast path. Computes h = rH*L - (rH-rL)*LP(L) with the low-pass part at low
+/// resolution, quantized to 16-bit codes on a fixed log-domain grid (see
+/// codeToLog) so that the tone mapping can be one table shared by both images.
+/// Reuses its buffers between calls; not thread-safe.
+class FastHomomorphic {
+ public:
+  static constexpr int kCodes = 16384;
+
+  explicit FastHomomorphic(const HomomorphicParams& p);
+
+  /// Writes the codes of h (CV_16UC1) and adds them to `histogram` (kCodes bins).
+  void logCodes(const cv::Mat& mono8, cv::Mat& codes, std::vector<uint32_t>& histogram);
+  /// Same h in floating point (no quantization), CV_32F; for tests and analysis.
+  void logImage(const cv::Mat& mono8, cv::Mat& h);
+
+  /// The log-domain value a code stands for.
+  double codeToLog(int code) const { return h_min_ + code / code_scale_; }
+  const HomomorphicParams& params() const { return p_; }
+
+ private:
+  void prepare(int width, int height);
+  void lowPass(const cv::Mat& mono8);
+
+  HomomorphicParams p_;
+  float lut_log_[256];
+  double h_min_ = 0, code_scale_ = 1;
+  // Per-size tables.
+  int width_ = 0, height_ = 0, s_ = 1, wl_ = 0, hl_ = 0;
+  cv::Mat gauss_low_;  ///< Gaussian gain on the low-res DCT grid (CV_32F)
+  std::vector<int> x0_;
+  std::vector<float> wx_;
+  cv::Mat low_, low_dct_;  ///< block means of L, then LP at low resolution
+  std::vector<float> acc_, row_lp_;
+};
+
+}  // namespace lmsckf::enhance

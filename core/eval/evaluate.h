@@ -1,0 +1,44 @@
+#pragma once
+// One sequence, every metric: associate -> align -> ATE, RPE, coverage.
+#include <string>
+#include <vector>
+
+#include "eval/association.h"
+#include "eval/ate.h"
+#include "eval/coverage.h"
+#include "eval/rpe.h"
+
+namespace lmsckf::eval {
+
+struct EvaluationOptions {
+  AssociationOptions association;
+  AlignmentMode alignment = AlignmentMode::kPosYaw;
+  RpeOptions rpe;
+  int64_t coverage_max_gap_ns = 250'000'000;
+  size_t min_pairs = 10;  ///< fewer associated poses is an error (scores would mean nothing)
+};
+
+struct SequenceEvaluation {
+  std::string name;
+  size_t est_poses = 0;
+  size_t gt_poses = 0;
+  size_t pairs = 0;
+  AteResult ate;
+  std::vector<RpeResult> rpe;
+  Coverage coverage;
+  double gt_path_length_m = 0.0;  ///< over the associated span
+  /// max |p_est,k - p_est,0| over the whole estimate, no alignment: for static
+  /// sequences, where alignment is undefined and drift is the metric.
+  double est_max_displacement_m = 0.0;
+  std::vector<PosePair> aligned_pairs;  ///< estimate aligned to GT (for plots)
+};
+
+/// Throws InputError naming `name` when there are fewer than
+/// options.min_pairs associated poses.
+SequenceEvaluation evaluateSequence(const std::string& name, const Trajectory& est, const Trajectory& gt,
+                                    const EvaluationOptions& options = {});
+
+/// Max |p_k - p_0| of a trajectory (0 when empty).
+double maxDisplacementFromStart(const Trajectory& trajectory);
+
+}  // namespace lmsckf::eval

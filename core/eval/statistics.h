@@ -1,0 +1,23 @@
+#pragma once
+// Summary statistics of an error sequence, as evo reports them (numpy:
+// std is the population standard deviation, median of an even count is the
+// mean of the two middle values).
+#include <cstddef>
+#include <vector>
+
+namespace lmsckf::eval {
+
+struct ErrorStats {
+  size_t count = 0;
+  double rmse = 0.0;
+  double mean = 0.0;
+  double median = 0.0;
+  double std = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+};
+
+/// All zeros (count 0) for an empty input.
+ErrorStats computeStats(std::vector<double> values);
+
+}  // namespace lmsckf::eval

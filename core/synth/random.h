@@ -1,0 +1,86 @@
+#pragma once
+// Deterministic random numbers. std::normal_distribution is implementation-
+// defined (output differs between standard libraries), so Gaussians come from
+// our own Box-Muller transform: the same seed gives byte-identical sequences
+// on every platform. Scene/IMU randomness uses std::mt19937_64 (fully
+// specified by the standard); per-pixel sensor noise uses xoshiro256** for
+// speed, seeded per (sequence seed, frame, camera) so frames can be rendered
+// in any order on any number of threads with identical output.
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+namespace lmsckf::synth {
+
+/// SplitMix64 step: mixes a seed into a well-spread 64-bit value.
+inline uint64_t splitmix64(uint64_t& state) {
+  uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+/// Seed derived from a base seed and up to two stream indices.
+inline uint64_t deriveSeed(uint64_t seed, uint64_t a, uint64_t b = 0) {
+  uint64_t s = seed ^ (a * 0xD1B54A32D192ED03ULL) ^ (b * 0x8CB92BA72F3D8DD7ULL);
+  splitmix64(s);
+  return splitmix64(s);
+}
+
+/// Uniform in [0, 1) from 53 random bits.
+inline double toUnit(uint64_t x) { return static_cast<double>(x >> 11) * (1.0 / 9007199254740992.0); }
+
+/// Gaussian source over any 64-bit engine (Box-Muller, both outputs used).
+template <typename Engine>
+class Gaussian {
+ public:
+  explicit Gaussian(Engine& e) : e_(&e) {}
+  double operator()() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u1 = toUnit((*e_)());
+    const double u2 = toUnit((*e_)());
+    if (u1 < 1e-300) u1 = 1e-300;
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    const double a = 6.283185307179586 * u2;
+    spare_ = r * std::sin(a);
+    has_spare_ = true;
+    return r * std::cos(a);
+  }
+
+ private:
+  Engine* e_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+/// Uniform in [lo, hi) from a std::mt19937_64 (portable, unlike uniform_real_distribution).
+inline double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * toUnit(rng()); }
+
+/// xoshiro256** (Blackman & Vigna), fast generator for per-pixel noise.
+class Xoshiro256 {
+ public:
+  using result_type = uint64_t;
+  explicit Xoshiro256(uint64_t seed) {
+    for (auto& v : s_) v = splitmix64(seed);
+  }
+  uint64_t operator()() {
+    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+
+ private:
+  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  uint64_t s_[4];
+};
+
+}  // namespace lmsckf::synth

@@ -1,0 +1,1 @@
+lmsckf_core_library(NAME track DEPS lmsckf_common lmsckf_dataset opencv_core opencv_imgproc opencv_features2d opencv_video opencv_calib3d)

@@ -1,0 +1,87 @@
+#include "track/grid_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/features2d.hpp>
+
+namespace lmsckf::track {
+
+namespace {
+
+/// Buckets of side min_distance: a neighbour closer than min_distance lies in
+/// the 3x3 buckets around a point.
+class DistanceGrid {
+ public:
+  DistanceGrid(int width, int height, double min_distance)
+      : d2_(min_distance * min_distance), side_(std::max(1.0, min_distance)),
+        cols_(int(std::ceil(width / side_)) + 1), rows_(int(std::ceil(height / side_)) + 1), buckets_(size_t(cols_ * rows_)) {}
+  bool isFree(const cv::Point2f& p) const {
+    if (d2_ <= 0.0) return true;
+    const int bc = bucketCol(p), br = bucketRow(p);
+    for (int r = std::max(0, br - 1); r <= std::min(rows_ - 1, br + 1); ++r)
+      for (int c = std::max(0, bc - 1); c <= std::min(cols_ - 1, bc + 1); ++c)
+        for (const cv::Point2f& q : buckets_[size_t(r * cols_ + c)]) {
+          const double dx = p.x - q.x, dy = p.y - q.y;
+          if (dx * dx + dy * dy < d2_) return false;
+        }
+    return true;
+  }
+  void add(const cv::Point2f& p) { buckets_[size_t(bucketRow(p) * cols_ + bucketCol(p))].push_back(p); }
+
+ private:
+  int bucketCol(const cv::Point2f& p) const { return std::min(cols_ - 1, std::max(0, int(p.x / side_))); }
+  int bucketRow(const cv::Point2f& p) const { return std::min(rows_ - 1, std::max(0, int(p.y / side_))); }
+  double d2_, side_;
+  int cols_, rows_;
+  std::vector<std::vector<cv::Point2f>> buckets_;
+};
+
+}  // namespace
+
+std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv::Point2f>& existing,
+                                      const TrackerConfig& cfg, int* candidates) {
+  const GridLayout grid(image.cols, image.rows, cfg.grid_rows, cfg.grid_cols);
+  std::vector<int> count(size_t(grid.cells()), 0);
+  DistanceGrid dist(image.cols, image.rows, cfg.min_distance_px);
+  for (const cv::Point2f& p : existing) {
+    ++count[size_t(grid.cellOf(p))];
+    dist.add(p);
+  }
+  int total = int(existing.size());
+  int inspected = 0;
+  std::vector<cv::Point2f> out;
+  const int b = cfg.detect_border_px;
+  std::vector<cv::KeyPoint> kps;
+  for (int r = 0; r < grid.rows; ++r) {
+    for (int c = 0; c < grid.cols; ++c) {
+      const int cell = r * grid.cols + c;
+      if (count[size_t(cell)] >= cfg.grid_min_per_cell || total >= cfg.max_features) continue;
+      // Cell rectangle clipped to the detection border; FAST needs a 3 px ring,
+      // so the ROI handed to it is widened by 3 px where the image allows.
+      const int x0 = std::max(b, int(std::lround(c * grid.cell_w)));
+      const int x1 = std::min(image.cols - b, int(std::lround((c + 1) * grid.cell_w)));
+      const int y0 = std::max(b, int(std::lround(r * grid.cell_h)));
+      const int y1 = std::min(image.rows - b, int(std::lround((r + 1) * grid.cell_h)));
+      if (x1 - x0 < 1 || y1 - y0 < 1) continue;
+      const cv::Rect roi(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6);
+      kps.clear();
+      cv::FAST(image(roi), kps, cfg.fast_threshold, true);
+      inspected += int(kps.size());
+      std::sort(kps.begin(), kps.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b2) { return a.response > b2.response; });
+      for (const cv::KeyPoint& k : kps) {
+        if (count[size_t(cell)] >= cfg.grid_max_per_cell || total >= cfg.max_features) break;
+        const cv::Point2f p(k.pt.x + float(roi.x), k.pt.y + float(roi.y));
+        if (p.x < x0 || p.x >= x1 || p.y < y0 || p.y >= y1) continue;  // belongs to a neighbour cell
+        if (!dist.isFree(p)) continue;
+        dist.add(p);
+        out.push_back(p);
+        ++count[size_t(cell)];
+        ++total;
+      }
+    }
+  }
+  if (candidates) *candidates = inspected;
+  return out;
+}
+
+}  // namespace lmsckf::track

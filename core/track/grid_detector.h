@@ -1,0 +1,34 @@
+#pragma once
+// FAST corners with grid bucketing: the image is split into cells; only cells
+// holding fewer than grid_min_per_cell live tracks are searched, each is
+// filled up to grid_max_per_cell with its strongest corners, and every new
+// corner keeps min_distance_px to live tracks and to the other new corners
+// (S-MSCKF image_processor's addNewFeatures, with per-cell FAST instead of a
+// full-image detection to save time).
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "track/tracker_config.h"
+
+namespace lmsckf::track {
+
+struct GridLayout {
+  int rows = 1, cols = 1;
+  double cell_w = 1.0, cell_h = 1.0;
+  GridLayout() = default;
+  GridLayout(int width, int height, int rows_, int cols_)
+      : rows(rows_), cols(cols_), cell_w(double(width) / cols_), cell_h(double(height) / rows_) {}
+  int cellOf(const cv::Point2f& p) const {
+    const int c = std::min(cols - 1, std::max(0, int(p.x / cell_w)));
+    const int r = std::min(rows - 1, std::max(0, int(p.y / cell_h)));
+    return r * cols + c;
+  }
+  int cells() const { return rows * cols; }
+};
+
+/// Returns the new corners (strongest first within each cell). `candidates`
+/// (optional) receives the number of FAST corners inspected in needy cells.
+std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv::Point2f>& existing,
+                                      const TrackerConfig& config, int* candidates = nullptr);
+
+}  // namespace lmsckf::track

@@ -1,0 +1,51 @@
+#pragma once
+// Integrates the (bias-compensated) gyro between two frame stamps into the
+// inter-frame rotation R_I0_I1 (orientation of the IMU at t1 in the IMU frame
+// at t0), the rotation prior of the tracker.
+#include <Eigen/Core>
+#include <cstdint>
+#include <deque>
+#include <optional>
+
+#include "common/types.h"
+
+namespace lmsckf::track {
+
+class GyroIntegrator {
+ public:
+  GyroIntegrator(int capacity, double max_gap_s);
+
+  /// Buffers one sample. Non-increasing stamps are dropped (counted in
+  /// droppedSamples()); non-finite readings throw InputError("imu", ...).
+  void add(const ImuSample& sample);
+  /// Subtracted from every gyro reading at integration time (rad/s, IMU frame).
+  void setBias(const Eigen::Vector3d& bias_radps) { bias_radps_ = bias_radps; }
+  const Eigen::Vector3d& bias() const { return bias_radps_; }
+
+  /// R_I0_I1 from dR/dt = R [w - b]x, with w linearly interpolated between
+  /// samples and evaluated at each sub-interval's midpoint. nullopt when the
+  /// samples do not cover [t0, t1] without a hole longer than max_gap_s (an
+  /// IMU gap) or when t1 < t0.
+  std::optional<Eigen::Matrix3d> integrate(int64_t t0_ns, int64_t t1_ns) const;
+
+  /// Forgets samples older than t_ns (keeps the one just before it).
+  void discardBefore(int64_t t_ns);
+
+  size_t size() const { return samples_.size(); }
+  uint64_t droppedSamples() const { return dropped_; }
+
+ private:
+  Eigen::Vector3d rateAt(size_t i_before, int64_t t_ns) const;
+
+  struct Sample {
+    int64_t t_ns;
+    Eigen::Vector3d gyro_radps;
+  };
+  std::deque<Sample> samples_;
+  size_t capacity_;
+  int64_t max_gap_ns_;
+  Eigen::Vector3d bias_radps_ = Eigen::Vector3d::Zero();
+  uint64_t dropped_ = 0;
+};
+
+}  // namespace lmsckf::track

@@ -1,0 +1,61 @@
+#include "track/tracker_config.h"
+
+#include "common/error.h"
+
+namespace lmsckf::track {
+
+TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
+  TrackerConfig c;
+  n.readInRange("grid_rows", c.grid_rows, 1, 64);
+  n.readInRange("grid_cols", c.grid_cols, 1, 64);
+  n.readInRange("grid_min_per_cell", c.grid_min_per_cell, 0, 1000);
+  n.readInRange("grid_max_per_cell", c.grid_max_per_cell, 1, 1000);
+  n.readInRange("max_features", c.max_features, 1, 100000);
+  n.readInRange("fast_threshold", c.fast_threshold, 1, 254);
+  n.readInRange("min_distance_px", c.min_distance_px, 0.0, 500.0);
+  n.readInRange("detect_border_px", c.detect_border_px, 3, 200);
+  n.readInRange("klt_window_px", c.klt_window_px, 5, 101);
+  n.readInRange("pyramid_levels", c.pyramid_levels, 0, 8);
+  n.readInRange("klt_max_iterations", c.klt_max_iterations, 1, 1000);
+  n.readInRange("klt_epsilon", c.klt_epsilon, 1e-6, 1.0);
+  n.readInRange("klt_min_eig", c.klt_min_eig, 0.0, 1.0);
+  n.read("forward_backward_check", c.forward_backward_check);
+  n.readInRange("forward_backward_px", c.forward_backward_px, 0.01, 100.0);
+  n.readInRange("track_border_px", c.track_border_px, 0, 200);
+  n.readInRange("stereo_epipolar_px", c.stereo_epipolar_px, 0.01, 100.0);
+  n.readInRange("stereo_default_depth_m", c.stereo_default_depth_m, 0.0, 1e4);
+  n.readInRange("stereo_min_depth_m", c.stereo_min_depth_m, 0.0, 1e3);
+  n.read("require_stereo_for_new", c.require_stereo_for_new);
+  n.readInRange("ransac_threshold_px", c.ransac_threshold_px, 0.01, 100.0);
+  n.readInRange("ransac_max_iterations", c.ransac_max_iterations, 1, 100000);
+  n.readInRange("ransac_confidence", c.ransac_confidence, 0.5, 0.999999);
+  n.readInRange("ransac_static_motion_px", c.ransac_static_motion_px, 0.0, 100.0);
+  n.readInRange("imu_max_gap_s", c.imu_max_gap_s, 1e-4, 10.0);
+  n.readInRange("imu_buffer_size", c.imu_buffer_size, 10, 10000000);
+  n.readInRange("max_track_age", c.max_track_age, 0, 1000000);
+  n.finish();
+  c.validate(n.source());
+  return c;
+}
+
+void TrackerConfig::validate(const std::string& source) const {
+  auto bad = [&](const std::string& what) { throw ConfigError(source + ": " + what); };
+  if (grid_rows < 1 || grid_cols < 1) bad("grid_rows and grid_cols must be >= 1");
+  if (grid_max_per_cell < 1) bad("grid_max_per_cell must be >= 1");
+  if (grid_min_per_cell > grid_max_per_cell)
+    bad("grid_min_per_cell (" + std::to_string(grid_min_per_cell) + ") must not exceed grid_max_per_cell (" +
+        std::to_string(grid_max_per_cell) + ")");
+  if (klt_window_px < 5 || klt_window_px % 2 == 0) bad("klt_window_px must be odd and >= 5");
+  if (pyramid_levels < 0 || pyramid_levels > 8) bad("pyramid_levels must be in [0, 8]");
+  if (max_features < 1) bad("max_features must be >= 1");
+  if (fast_threshold < 1 || fast_threshold > 254) bad("fast_threshold must be in [1, 254]");
+  if (detect_border_px < 3) bad("detect_border_px must be >= 3 (FAST needs a 3 px ring)");
+  if (!(stereo_epipolar_px > 0.0) || !(ransac_threshold_px > 0.0) || !(forward_backward_px > 0.0))
+    bad("thresholds must be positive");
+  if (!(ransac_confidence > 0.0 && ransac_confidence < 1.0)) bad("ransac_confidence must be in (0, 1)");
+  if (ransac_max_iterations < 1) bad("ransac_max_iterations must be >= 1");
+  if (!(imu_max_gap_s > 0.0)) bad("imu_max_gap_s must be positive");
+  if (imu_buffer_size < 10) bad("imu_buffer_size must be >= 10");
+}
+
+}  // namespace lmsckf::track
