@@ -13,8 +13,11 @@ namespace {
 class DistanceGrid {
  public:
   DistanceGrid(int width, int height, double min_distance)
-      : d2_(min_distance * min_distance), side_(std::max(1.0, min_distance)),
-        cols_(int(std::ceil(width / side_)) + 1), rows_(int(std::ceil(height / side_)) + 1), buckets_(size_t(cols_ * rows_)) {}
+      : d2_(min_distance * min_distance),
+        side_(std::max(1.0, min_distance)),
+        cols_(int(std::ceil(width / side_)) + 1),
+        rows_(int(std::ceil(height / side_)) + 1),
+        buckets_(size_t(cols_ * rows_)) {}
   bool isFree(const cv::Point2f& p) const {
     if (d2_ <= 0.0) return true;
     const int bc = bucketCol(p), br = bucketRow(p);
@@ -67,7 +70,8 @@ std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv
       kps.clear();
       cv::FAST(image(roi), kps, cfg.fast_threshold, true);
       inspected += int(kps.size());
-      std::sort(kps.begin(), kps.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b2) { return a.response > b2.response; });
+      std::sort(kps.begin(), kps.end(),
+                [](const cv::KeyPoint& a, const cv::KeyPoint& b2) { return a.response > b2.response; });
       for (const cv::KeyPoint& k : kps) {
         if (count[size_t(cell)] >= cfg.grid_max_per_cell || total >= cfg.max_features) break;
         const cv::Point2f p(k.pt.x + float(roi.x), k.pt.y + float(roi.y));

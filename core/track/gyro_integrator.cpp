@@ -12,7 +12,8 @@ GyroIntegrator::GyroIntegrator(int capacity, double max_gap_s)
     : capacity_(static_cast<size_t>(std::max(capacity, 2))), max_gap_ns_(toNanoseconds(max_gap_s)) {}
 
 void GyroIntegrator::add(const ImuSample& s) {
-  if (!s.gyro_radps.allFinite()) throw InputError("imu", "gyro reading at t_ns=" + std::to_string(s.t_ns) + " is not finite");
+  if (!s.gyro_radps.allFinite())
+    throw InputError("imu", "gyro reading at t_ns=" + std::to_string(s.t_ns) + " is not finite");
   if (!samples_.empty() && s.t_ns <= samples_.back().t_ns) {
     ++dropped_;
     return;
@@ -39,8 +40,8 @@ std::optional<Eigen::Matrix3d> GyroIntegrator::integrate(int64_t t0_ns, int64_t 
   if (t1_ns == t0_ns) return Eigen::Matrix3d::Identity();
   // Knots: t0, every sample stamp inside (t0, t1), t1. Each knot interval must
   // be bounded by samples no farther apart than max_gap (an IMU gap otherwise).
-  const auto first_after_t0 = std::upper_bound(samples_.begin(), samples_.end(), t0_ns,
-                                               [](int64_t t, const Sample& s) { return t < s.t_ns; });
+  const auto first_after_t0 =
+      std::upper_bound(samples_.begin(), samples_.end(), t0_ns, [](int64_t t, const Sample& s) { return t < s.t_ns; });
   // Coverage at the ends: the nearest samples around t0 and t1.
   const int64_t before_t0 =
       (first_after_t0 == samples_.begin()) ? INT64_MIN : std::prev(first_after_t0)->t_ns;  // <= t0
@@ -70,7 +71,8 @@ std::optional<Eigen::Matrix3d> GyroIntegrator::integrate(int64_t t0_ns, int64_t 
     if (knots[k + 1] - knots[k] > max_gap_ns_ && k + 1 < knots.size() - 1) return std::nullopt;
 
   Eigen::Matrix3d R_I0_I = Eigen::Matrix3d::Identity();
-  size_t idx = (first_after_t0 == samples_.begin()) ? 0 : static_cast<size_t>(std::prev(first_after_t0) - samples_.begin());
+  size_t idx =
+      (first_after_t0 == samples_.begin()) ? 0 : static_cast<size_t>(std::prev(first_after_t0) - samples_.begin());
   for (size_t k = 0; k + 1 < knots.size(); ++k) {
     const int64_t a = knots[k], b = knots[k + 1];
     const int64_t mid = a + (b - a) / 2;

@@ -10,30 +10,30 @@ namespace lmsckf::track {
 
 struct TrackerConfig {
   // --- Detection: FAST in a grid, only in cells that lack features ---------
-  int grid_rows = 4;             ///< cells vertically
-  int grid_cols = 5;             ///< cells horizontally
-  int grid_min_per_cell = 6;     ///< detect in a cell when it holds fewer tracks
-  int grid_max_per_cell = 10;    ///< budget: a cell never holds more (longest tracks kept)
-  int max_features = 200;        ///< total cap on live tracks
-  int fast_threshold = 10;       ///< FAST intensity threshold (grey levels)
-  double min_distance_px = 12.0; ///< new corners keep this distance to any live track
-  int detect_border_px = 10;     ///< no detection this close to the image border
+  int grid_rows = 4;              ///< cells vertically
+  int grid_cols = 5;              ///< cells horizontally
+  int grid_min_per_cell = 6;      ///< detect in a cell when it holds fewer tracks
+  int grid_max_per_cell = 10;     ///< budget: a cell never holds more (longest tracks kept)
+  int max_features = 200;         ///< total cap on live tracks
+  int fast_threshold = 10;        ///< FAST intensity threshold (grey levels)
+  double min_distance_px = 12.0;  ///< new corners keep this distance to any live track
+  int detect_border_px = 10;      ///< no detection this close to the image border
 
   // --- KLT (cv::calcOpticalFlowPyrLK on precomputed pyramids) -------------
-  int klt_window_px = 15;        ///< square patch side (odd)
-  int pyramid_levels = 3;        ///< max pyramid level (0 = no pyramid)
+  int klt_window_px = 15;  ///< square patch side (odd)
+  int pyramid_levels = 3;  ///< max pyramid level (0 = no pyramid)
   int klt_max_iterations = 30;
-  double klt_epsilon = 0.01;     ///< px, stop when the update is smaller
-  double klt_min_eig = 1e-4;     ///< OpenCV minEigThreshold: rejects flat patches
+  double klt_epsilon = 0.01;           ///< px, stop when the update is smaller
+  double klt_min_eig = 1e-4;           ///< OpenCV minEigThreshold: rejects flat patches
   bool forward_backward_check = true;  ///< track back cur->prev, reject if it does not return
   double forward_backward_px = 1.0;    ///< max |back-tracked - original| (px)
-  int track_border_px = 3;       ///< tracks closer than this to the border are dropped
+  int track_border_px = 3;             ///< tracks closer than this to the border are dropped
 
   // --- Stereo (left -> right), checked against the epipolar constraint ----
-  double stereo_epipolar_px = 2.0;   ///< max distance to the epipolar line in cam1 (px)
+  double stereo_epipolar_px = 2.0;      ///< max distance to the epipolar line in cam1 (px)
   double stereo_default_depth_m = 0.0;  ///< seed depth for new features; 0 = infinitely far
-  double stereo_min_depth_m = 0.1;   ///< a match implying a closer point is rejected
-  bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
+  double stereo_min_depth_m = 0.1;      ///< a match implying a closer point is rejected
+  bool require_stereo_for_new = true;   ///< new features must match in cam1 when cam1 is present
 
   // --- Temporal outlier rejection: gyro-aided two-point RANSAC -------------
   double ransac_threshold_px = 2.0;  ///< distance to the epipolar line (px)
@@ -47,10 +47,10 @@ struct TrackerConfig {
   /// Longest allowed interval between IMU samples covering the frame interval;
   /// longer = IMU gap: tracking runs without the rotation prior.
   double imu_max_gap_s = 0.025;
-  int imu_buffer_size = 2000;    ///< samples kept (10 s at 200 Hz)
+  int imu_buffer_size = 2000;  ///< samples kept (10 s at 200 Hz)
 
   // --- Track lifetime --------------------------------------------------------
-  int max_track_age = 0;         ///< frames; 0 = unlimited (the backend decides)
+  int max_track_age = 0;  ///< frames; 0 = unlimited (the backend decides)
 
   static TrackerConfig fromYaml(const ConfigNode& node);
   /// Range and consistency checks (fromYaml calls it; call it after editing fields in code).

@@ -15,12 +15,11 @@ std::string TrackerStats::csvRow() const {
   std::ostringstream os;
   os.precision(6);
   os << t_ns << ',' << frame_index << ',' << int(has_cam1) << ',' << int(prior_used) << ',' << int(imu_gap) << ','
-     << prior_rotation_deg << ',' << tracks_in << ',' << tracked << ',' << lost_klt << ','
-     << rejected_forward_backward << ',' << rejected_ransac_cam0 << ',' << rejected_ransac_cam1 << ','
-     << pruned_grid << ',' << expired_age << ',' << prediction_error_px_median << ',' << detected << ','
-     << new_features << ',' << stereo_attempted << ',' << stereo_matched << ',' << stereo_lost_klt << ','
-     << rejected_epipolar << ',' << rejected_depth << ',' << stereo_epipolar_px_median << ',' << features_out
-     << ',' << features_out_stereo << ',' << time_ms;
+     << prior_rotation_deg << ',' << tracks_in << ',' << tracked << ',' << lost_klt << ',' << rejected_forward_backward
+     << ',' << rejected_ransac_cam0 << ',' << rejected_ransac_cam1 << ',' << pruned_grid << ',' << expired_age << ','
+     << prediction_error_px_median << ',' << detected << ',' << new_features << ',' << stereo_attempted << ','
+     << stereo_matched << ',' << stereo_lost_klt << ',' << rejected_epipolar << ',' << rejected_depth << ','
+     << stereo_epipolar_px_median << ',' << features_out << ',' << features_out_stereo << ',' << time_ms;
   return os.str();
 }
 

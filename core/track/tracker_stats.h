@@ -12,32 +12,32 @@ struct TrackerStats {
   uint64_t frame_index = 0;  ///< 0 for the first frame
 
   // Inputs / prior
-  bool has_cam1 = false;   ///< right image present
-  bool prior_used = false; ///< gyro rotation seeded KLT and RANSAC
-  bool imu_gap = false;    ///< IMU did not cover the frame interval (no prior)
+  bool has_cam1 = false;            ///< right image present
+  bool prior_used = false;          ///< gyro rotation seeded KLT and RANSAC
+  bool imu_gap = false;             ///< IMU did not cover the frame interval (no prior)
   double prior_rotation_deg = 0.0;  ///< angle of the gyro-predicted inter-frame rotation
 
   // Temporal tracking (cam0, previous -> current)
-  int tracks_in = 0;            ///< live tracks from the previous frame
-  int tracked = 0;              ///< survived every temporal test
-  int lost_klt = 0;             ///< KLT did not converge or left the image
+  int tracks_in = 0;  ///< live tracks from the previous frame
+  int tracked = 0;    ///< survived every temporal test
+  int lost_klt = 0;   ///< KLT did not converge or left the image
   int rejected_forward_backward = 0;
   int rejected_ransac_cam0 = 0;
-  int rejected_ransac_cam1 = 0; ///< cam1 observation dropped (track kept mono)
-  int pruned_grid = 0;          ///< removed to keep the per-cell budget / max_features
-  int expired_age = 0;          ///< reached max_track_age
+  int rejected_ransac_cam1 = 0;              ///< cam1 observation dropped (track kept mono)
+  int pruned_grid = 0;                       ///< removed to keep the per-cell budget / max_features
+  int expired_age = 0;                       ///< reached max_track_age
   double prediction_error_px_median = -1.0;  ///< |gyro-predicted - tracked| cam0, -1 if none
 
   // Detection
-  int detected = 0;     ///< new corners accepted as candidates
-  int new_features = 0; ///< candidates that became tracks
+  int detected = 0;      ///< new corners accepted as candidates
+  int new_features = 0;  ///< candidates that became tracks
 
   // Stereo (cam0 -> cam1, all features of this frame)
   int stereo_attempted = 0;
   int stereo_matched = 0;
   int stereo_lost_klt = 0;
   int rejected_epipolar = 0;
-  int rejected_depth = 0;  ///< behind the camera / too close
+  int rejected_depth = 0;                   ///< behind the camera / too close
   double stereo_epipolar_px_median = -1.0;  ///< over accepted matches, -1 if none
 
   // Output

@@ -19,9 +19,9 @@ struct TwoPointRansacOptions {
 };
 
 struct TwoPointRansacResult {
-  std::vector<uint8_t> inlier;               ///< one per correspondence
+  std::vector<uint8_t> inlier;                      ///< one per correspondence
   Eigen::Vector3d t_dir = Eigen::Vector3d::Zero();  ///< translation direction (unit; zero when static)
-  bool static_motion = false;                ///< classified by displacement alone
+  bool static_motion = false;                       ///< classified by displacement alone
   int inliers = 0;
 };
 

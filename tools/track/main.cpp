@@ -1,0 +1,160 @@
+// lmsckf_track: runs the stereo feature tracker over a EuRoC-layout dataset
+// (optionally after the enhancer), writes per-frame statistics and can draw
+// the tracks for a person to look at.
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "common/config.h"
+#include "common/error.h"
+#include "dataset/euroc_dataset.h"
+#include "track/stereo_tracker.h"
+#include "track_drawing.h"
+#ifdef LMSCKF_TRACK_WITH_ENHANCER
+#include "enhance/enhance_config.h"
+#include "enhance/stereo_enhancer.h"
+#endif
+
+namespace {
+
+void usage() {
+  std::cerr << "usage: lmsckf_track --dataset DIR [--config tracker.yaml] [--enhance CONFIG] --out stats.csv\n"
+               "                    [--frames DIR] [--frames-every N] [--max-frames N]\n"
+               "  --dataset DIR      EuRoC-layout folder (DIR or DIR/mav0)\n"
+               "  --config FILE      tracker parameters (launch_cfg/params/tracker.yaml); defaults otherwise\n"
+               "  --enhance FILE     run the stereo enhancer with this config before tracking\n"
+               "  --out FILE         per-frame statistics (CSV)\n"
+               "  --frames DIR       write PNGs with the tracks drawn (every --frames-every frame, default 1)\n"
+               "  --max-frames N     stop after N stereo frames\n"
+               "  --no-imu           ignore the IMU (tracking without the gyro prior)\n"
+               "(--video is not supported: this OpenCV build is used without videoio; use --frames)\n";
+}
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return x < 0.0; }), v.end());
+  if (v.empty()) return -1.0;
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string dataset, config_file, enhance_file, out_file, frames_dir;
+  long max_frames = -1, frames_every = 1;
+  bool use_imu = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "lmsckf_track: " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--dataset")
+      dataset = value();
+    else if (a == "--config")
+      config_file = value();
+    else if (a == "--enhance")
+      enhance_file = value();
+    else if (a == "--out")
+      out_file = value();
+    else if (a == "--frames")
+      frames_dir = value();
+    else if (a == "--frames-every")
+      frames_every = std::max(1L, std::stol(value()));
+    else if (a == "--max-frames")
+      max_frames = std::stol(value());
+    else if (a == "--no-imu")
+      use_imu = false;
+    else if (a == "--video") {
+      std::cerr << "lmsckf_track: --video is not supported in this build (no OpenCV videoio); use --frames DIR\n";
+      return 2;
+    } else if (a == "-h" || a == "--help") {
+      usage();
+      return 0;
+    } else {
+      std::cerr << "lmsckf_track: unknown argument '" << a << "'\n";
+      usage();
+      return 2;
+    }
+  }
+  if (dataset.empty() || out_file.empty()) {
+    usage();
+    return 2;
+  }
+  try {
+    const lmsckf::EurocDataset ds = lmsckf::EurocDataset::open(dataset);
+    for (const std::string& w : ds.warnings()) std::cerr << "lmsckf_track: warning: " << w << "\n";
+    const lmsckf::track::TrackerConfig cfg =
+        config_file.empty() ? lmsckf::track::TrackerConfig{}
+                            : lmsckf::track::TrackerConfig::fromYaml(lmsckf::ConfigNode::loadFile(config_file));
+    lmsckf::track::StereoTracker tracker(ds.calibration(), cfg);
+#ifdef LMSCKF_TRACK_WITH_ENHANCER
+    std::optional<lmsckf::enhance::StereoEnhancer> enhancer;
+    if (!enhance_file.empty())
+      enhancer.emplace(lmsckf::enhance::EnhanceConfig::fromYaml(lmsckf::ConfigNode::loadFile(enhance_file)));
+#else
+    if (!enhance_file.empty()) {
+      std::cerr << "lmsckf_track: --enhance: this build has no enhancer (core/enhance StereoEnhancer missing)\n";
+      return 2;
+    }
+#endif
+    if (!frames_dir.empty()) std::filesystem::create_directories(frames_dir);
+    std::ofstream out(out_file);
+    if (!out) throw lmsckf::InputError(out_file, "cannot open for writing");
+    out << lmsckf::track::TrackerStats::csvHeader() << "\n";
+
+    lmsckf::EurocPlayer player(ds);
+    lmsckf::EurocPlayer::Event ev;
+    lmsckf::track::TrackDrawer drawer;
+    std::vector<double> t_ms, n_feat, n_stereo, epi, pred;
+    long frames = 0, no_prior = 0, mono = 0;
+    while (player.next(ev)) {
+      if (ev.kind == lmsckf::EurocPlayer::Event::Kind::kImu) {
+        if (use_imu) tracker.addImu(ev.imu);
+        continue;
+      }
+      lmsckf::StereoImages st = ev.stereo;
+#ifdef LMSCKF_TRACK_WITH_ENHANCER
+      if (enhancer) st = enhancer->process(st);
+#endif
+      const lmsckf::FeatureFrame ff = tracker.track(st);
+      const lmsckf::track::TrackerStats& s = tracker.lastStats();
+      out << s.csvRow() << "\n";
+      t_ms.push_back(s.time_ms);
+      n_feat.push_back(s.features_out);
+      n_stereo.push_back(s.features_out_stereo);
+      epi.push_back(s.stereo_epipolar_px_median);
+      pred.push_back(s.prediction_error_px_median);
+      no_prior += (s.frame_index > 0 && !s.prior_used);
+      mono += !s.has_cam1;
+      if (!frames_dir.empty() && frames % frames_every == 0) {
+        char cap[200];
+        std::snprintf(cap, sizeof cap, "t=%.3f s  features %d  stereo %d  new %d  %s%.2f ms",
+                      lmsckf::toSeconds(st.t_ns), s.features_out, s.features_out_stereo, s.new_features,
+                      s.prior_used ? "" : "NO PRIOR  ", s.time_ms);
+        char name[64];
+        std::snprintf(name, sizeof name, "/%06ld.png", frames);
+        cv::imwrite(frames_dir + name, drawer.draw(st, ff, cap));
+      }
+      ++frames;
+      if (max_frames > 0 && frames >= max_frames) break;
+    }
+    std::cout << "frames " << frames << ", median: features " << median(n_feat) << ", stereo-matched "
+              << median(n_stereo) << ", stereo epipolar error " << median(epi) << " px, gyro-prediction error "
+              << median(pred) << " px, time " << median(t_ms) << " ms; frames without prior " << no_prior
+              << ", without cam1 " << mono << "\nstats: " << out_file << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "lmsckf_track: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
