@@ -1,5 +1,6 @@
 #include "eval/alignment.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <cmath>
 
@@ -34,8 +35,8 @@ namespace {
 void checkSizes(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b, size_t min_n) {
   if (a.size() != b.size()) throw InputError("alignment", "estimate and ground truth differ in length");
   if (a.size() < min_n) {
-    throw InputError("alignment", "needs at least " + std::to_string(min_n) + " associated poses, got " +
-                                      std::to_string(a.size()));
+    throw InputError("alignment",
+                     "needs at least " + std::to_string(min_n) + " associated poses, got " + std::to_string(a.size()));
   }
 }
 
@@ -67,9 +68,9 @@ Alignment umeyama(const std::vector<Eigen::Vector3d>& p_est, const std::vector<E
   Eigen::Matrix3d S = Eigen::Matrix3d::Identity();  // eq. 39: reflection guard
   if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0) S(2, 2) = -1.0;
   Alignment a;
-  a.R_gt_est = svd.matrixU() * S * svd.matrixV().transpose();                               // eq. 40
+  a.R_gt_est = svd.matrixU() * S * svd.matrixV().transpose();                              // eq. 40
   a.scale = with_scale ? (svd.singularValues().asDiagonal() * S).trace() / var_est : 1.0;  // eq. 42
-  a.t_gt_est = mu_gt - a.scale * a.R_gt_est * mu_est;                                       // eq. 41
+  a.t_gt_est = mu_gt - a.scale * a.R_gt_est * mu_est;                                      // eq. 41
   return a;
 }
 

@@ -37,8 +37,7 @@ struct Alignment {
 
 /// Umeyama's closed form (IEEE PAMI 13(4), 1991, eqs. 40–42). Needs >= 3
 /// points with a non-degenerate spread; throws InputError("alignment") else.
-Alignment umeyama(const std::vector<Eigen::Vector3d>& p_est, const std::vector<Eigen::Vector3d>& p_gt,
-                  bool with_scale);
+Alignment umeyama(const std::vector<Eigen::Vector3d>& p_est, const std::vector<Eigen::Vector3d>& p_gt, bool with_scale);
 
 /// Translation + yaw: R = Rz(theta) with theta maximizing
 /// sum (p_gt,c)^T Rz(theta) (p_est,c) over centred points, i.e.

@@ -12,7 +12,9 @@ AssociationMode parseAssociationMode(const std::string& name) {
   throw InputError("--assoc", "unknown association mode '" + name + "' (interpolate | nearest)");
 }
 
-std::string toString(AssociationMode mode) { return mode == AssociationMode::kNearest ? "nearest" : "interpolate"; }
+std::string toString(AssociationMode mode) {
+  return mode == AssociationMode::kNearest ? "nearest" : "interpolate";
+}
 
 namespace {
 

@@ -24,8 +24,9 @@ void writeAteMarkdown(std::ostream& os, const std::vector<SequenceEvaluation>& r
   for (const SequenceEvaluation& r : results) {
     const ErrorStats& t = r.ate.translation_m;
     const ErrorStats& q = r.ate.rotation_rad;
-    const double v[11] = {100.0 * r.coverage.fraction, t.rmse, t.mean, t.median, t.std,
-                          t.max, q.rmse, q.mean, q.median, q.std, r.est_max_displacement_m};
+    const double v[11] = {
+        100.0 * r.coverage.fraction, t.rmse, t.mean, t.median, t.std, t.max, q.rmse, q.mean, q.median, q.std,
+        r.est_max_displacement_m};
     os << "| " << r.name << " | " << r.pairs << " | " << fmt(v[0], 1);
     for (int k = 1; k < 11; ++k) os << " | " << fmt(v[k], k >= 6 && k <= 9 ? 4 : 3);
     os << " |\n";
@@ -68,8 +69,8 @@ void writeCsv(std::ostream& os, const std::vector<SequenceEvaluation>& results, 
     const ErrorStats& t = r.ate.translation_m;
     const ErrorStats& q = r.ate.rotation_rad;
     os << r.name << "," << toString(mode) << "," << r.pairs << "," << fmt(r.coverage.fraction, 6) << ","
-       << fmt(r.coverage.fraction_after_first, 6) << "," << fmt(r.coverage.max_gap_s, 3) << "," << fmt(t.rmse, 6)
-       << "," << fmt(t.mean, 6) << "," << fmt(t.median, 6) << "," << fmt(t.std, 6) << "," << fmt(t.max, 6) << ","
+       << fmt(r.coverage.fraction_after_first, 6) << "," << fmt(r.coverage.max_gap_s, 3) << "," << fmt(t.rmse, 6) << ","
+       << fmt(t.mean, 6) << "," << fmt(t.median, 6) << "," << fmt(t.std, 6) << "," << fmt(t.max, 6) << ","
        << fmt(q.rmse, 6) << "," << fmt(q.mean, 6) << "," << fmt(q.median, 6) << "," << fmt(q.std, 6) << ","
        << fmt(r.est_max_displacement_m, 6) << "," << fmt(r.ate.alignment.scale, 6);
     for (const RpeResult& e : r.rpe) os << "," << (e.translation_m.count ? fmt(e.translation_m.mean, 6) : "nan");

@@ -32,7 +32,8 @@ std::vector<RpeResult> computeRpe(const std::vector<PosePair>& pairs, const RpeO
     for (size_t i = 0; i < pairs.size(); ++i) {
       const double target = s[i] + d;
       // s is non-decreasing: the closest j is at the first s[j] >= target or just before it.
-      const size_t hi = static_cast<size_t>(std::lower_bound(s.begin() + static_cast<long>(i), s.end(), target) - s.begin());
+      const size_t hi =
+          static_cast<size_t>(std::lower_bound(s.begin() + static_cast<long>(i), s.end(), target) - s.begin());
       size_t best = pairs.size();
       double best_err = tol;
       for (size_t j : {hi - 1, hi}) {
