@@ -20,6 +20,10 @@ option(LMSCKF_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(LMSCKF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LMSCKF_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
 option(LMSCKF_BUILD_DDS "Build the IDL types, DDS support and components" ON)
+# Developers working on one part can configure only some folders, e.g.
+# -DLMSCKF_UNITS="common;dataset;dataset_info" (core stages, tools, tests and
+# components are matched by folder name). Empty: everything.
+set(LMSCKF_UNITS "" CACHE STRING "Only these folders (empty = all)")
 
 # Warnings apply to our targets only (not to generated IDL code).
 add_library(lmsckf_warnings INTERFACE)

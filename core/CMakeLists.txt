@@ -3,7 +3,7 @@
 set(LMSCKF_CORE_STAGES common dataset enhance track bias msckf eval synth pipeline)
 set(_all)
 foreach(_stage ${LMSCKF_CORE_STAGES})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_stage}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_stage}/CMakeLists.txt AND (NOT LMSCKF_UNITS OR _stage IN_LIST LMSCKF_UNITS))
     add_subdirectory(${_stage})
     list(APPEND _all lmsckf_${_stage})
   endif()

@@ -9,8 +9,12 @@
 
 namespace lmsckf::test {
 
-inline std::string testDataDir() { return LMSCKF_TEST_DATA_DIR; }
-inline std::string binDir() { return LMSCKF_BIN_DIR; }
+inline std::string testDataDir() {
+  return LMSCKF_TEST_DATA_DIR;
+}
+inline std::string binDir() {
+  return LMSCKF_BIN_DIR;
+}
 
 /// ../shared/data beside the checkout, or $LMSCKF_SHARED_DATA; "" when absent.
 inline std::string sharedDataDir() {
@@ -24,6 +28,6 @@ inline std::string sharedDataDir() {
 }  // namespace lmsckf::test
 
 /// Skips the current test when ../shared/data is not there.
-#define LMSCKF_REQUIRE_SHARED_DATA(var)                                         \
-  const std::string var = ::lmsckf::test::sharedDataDir();                      \
+#define LMSCKF_REQUIRE_SHARED_DATA(var)                    \
+  const std::string var = ::lmsckf::test::sharedDataDir(); \
   if (var.empty()) GTEST_SKIP() << "../shared/data not present (fresh clone)"
