@@ -4,12 +4,18 @@ namespace lmsckf::enhance {
 
 const char* toString(Mode mode) {
   switch (mode) {
-    case Mode::kBypass: return "bypass";
-    case Mode::kClahe: return "clahe";
-    case Mode::kHomomorphic: return "homomorphic";
-    case Mode::kCombined: return "combined";
-    case Mode::kReference: return "reference";
-    case Mode::kAuto: return "auto";
+    case Mode::kBypass:
+      return "bypass";
+    case Mode::kClahe:
+      return "clahe";
+    case Mode::kHomomorphic:
+      return "homomorphic";
+    case Mode::kCombined:
+      return "combined";
+    case Mode::kReference:
+      return "reference";
+    case Mode::kAuto:
+      return "auto";
   }
   return "?";
 }
@@ -21,8 +27,8 @@ Mode parseMode(const std::string& name) {
   if (name == "combined" || name == "fast") return Mode::kCombined;
   if (name == "reference") return Mode::kReference;
   if (name == "auto") return Mode::kAuto;
-  throw ConfigError("mode: must be one of {reference, fast, combined, homomorphic, clahe, bypass, auto}, got '" +
-                    name + "'");
+  throw ConfigError("mode: must be one of {reference, fast, combined, homomorphic, clahe, bypass, auto}, got '" + name +
+                    "'");
 }
 
 EnhanceConfig EnhanceConfig::fromYaml(const ConfigNode& node) {

@@ -50,7 +50,8 @@ class FastHomomorphic {
 
   explicit FastHomomorphic(const HomomorphicParams& p);
 
-  /// Writes the codes of h (CV_16UC1) and adds them to `histogram` (kCodes bins).
+  /// Writes the codes of h (CV_16UC1) and adds the codes of every second row and
+  /// column to `histogram` (kCodes bins; used for the stretch percentiles).
   void logCodes(const cv::Mat& mono8, cv::Mat& codes, std::vector<uint32_t>& histogram);
   /// Same h in floating point (no quantization), CV_32F; for tests and analysis.
   void logImage(const cv::Mat& mono8, cv::Mat& h);
@@ -62,6 +63,7 @@ class FastHomomorphic {
  private:
   void prepare(int width, int height);
   void lowPass(const cv::Mat& mono8);
+  void upsampleRow();
 
   HomomorphicParams p_;
   float lut_log_[256];
@@ -72,7 +74,7 @@ class FastHomomorphic {
   std::vector<int> x0_;
   std::vector<float> wx_;
   cv::Mat low_, low_dct_;  ///< block means of L, then LP at low resolution
-  std::vector<float> acc_, row_lp_;
+  std::vector<float> acc_, row_lp_, row_full_, row_la_, wk_;
 };
 
 }  // namespace lmsckf::enhance
