@@ -7,7 +7,7 @@ namespace lmsckf {
 ConfigNode::ConfigNode() : ConfigNode(YAML::Node(YAML::NodeType::Map), "<defaults>", "") {}
 
 ConfigNode::ConfigNode(YAML::Node node, std::string source, std::string path)
-    : node_(std::move(node)),
+    : node_(node),
       source_(std::move(source)),
       path_(std::move(path)),
       used_(std::make_shared<std::set<std::string>>()) {}

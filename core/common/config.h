@@ -7,6 +7,7 @@
 // rather than silently ignored.
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -80,7 +81,7 @@ void ConfigNode::read(const std::string& key, T& value) const {
     fail(key, os.str());
   }
   if constexpr (std::is_floating_point_v<T>) {
-    if (!(value == value)) fail(key, "is NaN");
+    if (std::isnan(value)) fail(key, "is NaN");
   }
 }
 

@@ -51,7 +51,7 @@ T required(const YAML::Node& n, const std::string& key, const std::string& file)
 
 std::vector<double> requiredNumbers(const YAML::Node& n, const std::string& key, size_t count,
                                     const std::string& file) {
-  const auto v = required<std::vector<double>>(n, key, file);
+  auto v = required<std::vector<double>>(n, key, file);
   if (v.size() != count)
     throw InputError(
         file, "key '" + key + "' must have " + std::to_string(count) + " numbers, has " + std::to_string(v.size()));
@@ -65,8 +65,7 @@ Eigen::Isometry3d readTransform(const YAML::Node& n, const std::string& file) {
   const YAML::Node t = n["T_BS"];
   const auto data = requiredNumbers(t, "data", 16, file + " (T_BS)");
   Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) M(r, c) = data[static_cast<size_t>(4 * r + c)];
+  for (size_t i = 0; i < 16; ++i) M(static_cast<int>(i / 4), static_cast<int>(i % 4)) = data[i];
   const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
   if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0.0)
     throw InputError(file, "T_BS rotation part is not a rotation matrix");
@@ -86,7 +85,7 @@ std::string resolveMav0(const std::string& dir) {
 }
 
 void writeMatrixRows(std::ostream& os, const Eigen::Isometry3d& T) {
-  const Eigen::Matrix4d M = T.matrix();
+  const Eigen::Matrix4d& M = T.matrix();
   os << "T_BS:\n  cols: 4\n  rows: 4\n  data: [";
   os << std::setprecision(12);
   for (int r = 0; r < 4; ++r) {

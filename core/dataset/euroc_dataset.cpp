@@ -30,10 +30,10 @@ bool ImuCsvReader::next(ImuSample& out) {
     ImuSample s;
     s.t_ns = csv::parseInt64(f[0], file_, line_, "timestamp");
     static const char* kCols[6] = {"w_x", "w_y", "w_z", "a_x", "a_y", "a_z"};
-    for (int i = 0; i < 3; ++i)
-      s.gyro_radps(i) = csv::parseDouble(f[static_cast<size_t>(1 + i)], file_, line_, kCols[i]);
-    for (int i = 0; i < 3; ++i)
-      s.acc_mps2(i) = csv::parseDouble(f[static_cast<size_t>(4 + i)], file_, line_, kCols[3 + i]);
+    for (size_t i = 0; i < 3; ++i) {
+      s.gyro_radps(static_cast<int>(i)) = csv::parseDouble(f[1 + i], file_, line_, kCols[i]);
+      s.acc_mps2(static_cast<int>(i)) = csv::parseDouble(f[4 + i], file_, line_, kCols[3 + i]);
+    }
     if (s.t_ns <= last_t_ns_)
       throw InputError(
           file_, line_,

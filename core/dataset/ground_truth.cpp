@@ -23,10 +23,8 @@ GroundTruth loadGroundTruth(const std::string& file) {
     const bool comma = raw.find(',') != std::string::npos;
     const auto f = csv::split(csv::trim(raw), comma ? ',' : ' ');
     if (format == 0) {
-      if (comma && f.size() >= 17)
+      if (comma && (f.size() >= 17 || f.size() == 8))  // EuRoC CSV, full or pose only
         format = 1;
-      else if (comma && f.size() == 8)
-        format = 1;  // EuRoC-like CSV with pose only
       else if (!comma && f.size() == 8)
         format = 2;
       else
