@@ -1,0 +1,37 @@
+#pragma once
+// Error of a bias track against ground-truth biases (EuRoC ground truth has
+// them): per axis RMSE, final and max error, and the time after which the
+// error stays within a tolerance ("time to converge").
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "dataset/ground_truth.h"
+
+namespace lmsckf::bias {
+
+struct BiasTrackPoint {
+  int64_t t_ns = 0;
+  Eigen::Vector3d bias_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_radps = Eigen::Vector3d::Zero();
+};
+
+struct BiasEvaluation {
+  std::size_t compared = 0;  ///< track points inside the ground truth's time span
+  double track_start_s = 0;  ///< times below are relative to the first track point
+  /// Per axis: first time from which |error| <= tol until the end (NaN if never).
+  Eigen::Vector3d converge_time_s = Eigen::Vector3d::Constant(NAN);
+  Eigen::Vector3d rmse_after_converge = Eigen::Vector3d::Constant(NAN);  ///< over t >= converge_time (axis' own)
+  Eigen::Vector3d rmse_after_t = Eigen::Vector3d::Constant(NAN);         ///< over t >= after_s
+  Eigen::Vector3d max_abs_after_t = Eigen::Vector3d::Constant(NAN);
+  Eigen::Vector3d final_error = Eigen::Vector3d::Constant(NAN);  ///< estimate - truth at the last compared point
+};
+
+/// Linear interpolation of the ground-truth gyro bias at t_ns; false outside its span.
+bool groundTruthBiasAt(const GroundTruth& gt, int64_t t_ns, Eigen::Vector3d* bias_radps);
+
+/// `after_s` and the convergence times are relative to the first track point.
+BiasEvaluation evaluateBiasTrack(const std::vector<BiasTrackPoint>& track, const GroundTruth& gt, double after_s,
+                                 double tol_radps);
+
+}  // namespace lmsckf::bias

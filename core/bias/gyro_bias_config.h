@@ -1,0 +1,83 @@
+#pragma once
+// Parameters of the gyro-bias corrector (complementary Kalman filter of the
+// paper's Sec. 3.2, eqs. (8)-(14)). Defaults were measured on the real EuRoC
+// V1_01 / V1_02 IMU streams (see docs/bias.md, "Choosing the defaults").
+#include <string>
+
+#include "common/config.h"
+
+namespace lmsckf::bias {
+
+/// Which filter form runs.
+enum class FilterMode {
+  /// The paper's form: 7-state total-state EKF on [q_I_G (4 numbers), b_g],
+  /// additive quaternion update, then q3 := 0 and renormalize (eq. (14) text).
+  kPaper,
+  /// Multiplicative error-state EKF on [dtheta (3), db (3)]; yaw is never
+  /// touched by the update and is marginalized out of the covariance.
+  kErrorState,
+};
+
+struct GyroBiasConfig {
+  FilterMode mode = FilterMode::kErrorState;
+  double gravity_mps2 = 9.81;
+  /// Measurement z = g * a/|a| (true) or the raw accelerometer (false).
+  bool normalize_accel = true;
+
+  // ---- noise -------------------------------------------------------------
+  /// Multiplies ImuCalibration::gyro_noise_density for propagation. The
+  /// datasheet density (1.7e-4 rad/s/sqrt(Hz)) ignores the rotor vibration
+  /// that dominates the real EuRoC gyro (per-sample std 0.01-0.1 rad/s).
+  double gyro_noise_scale = 20.0;
+  /// Multiplies ImuCalibration::gyro_random_walk.
+  double bias_walk_scale = 5.0;
+  /// Floor of the accelerometer measurement std (per axis, per sample). The
+  /// std actually used is max(floor, std of the accelerometer over the
+  /// detector window), so vibration and motion lower the update's weight.
+  double acc_sigma_min_mps2 = 0.3;
+
+  // ---- gate for the gravity update (on short moving averages) ------------
+  double lowpass_window_s = 0.1;        ///< moving average for the gate signals
+  double gate_acc_norm_tol_mps2 = 0.3;  ///< | |a_lp| - g | below this
+  double gate_gyro_max_radps = 0.5;     ///< |w_lp - b| below this
+  double gate_jerk_max_mps3 = 5.0;      ///< |d a_lp / dt| below this
+
+  // ---- static (zero-rate) detector ----------------------------------------
+  bool static_update = true;                ///< use gyro = bias when at rest
+  double static_window_s = 0.5;             ///< detector window
+  double static_gyro_std_max_radps = 0.12;  ///< per-axis gyro std over the window
+  double static_acc_std_max_mps2 = 1.5;     ///< per-axis accelerometer std
+  /// Angle between the mean accelerometer direction of the window's two
+  /// halves: the strongest test that the platform does not rotate while its
+  /// rotors vibrate (the MAV on the floor with motors running).
+  double static_tilt_change_max_rad = 0.004;
+  /// The window's mean rate must agree with the current bias estimate:
+  /// |mean_i - b_i| < static_rate_nsigma * sqrt(P_ii + std_i^2/N) + static_rate_tol_radps.
+  /// This rejects a steady turn about gravity, which the two tests above
+  /// cannot see (the accelerometer is blind to it, the gyro std is small).
+  double static_rate_nsigma = 4.0;
+  double static_rate_tol_radps = 3.0e-3;
+  /// Floor of the per-sample std of the zero-rate measurement (rad/s).
+  double static_sigma_min_radps = 2.4e-3;
+
+  // ---- initialization, validity, robustness --------------------------------
+  double initial_bias_sigma_radps = 0.05;
+  double initial_tilt_sigma_rad = 0.05;
+  /// Estimate is flagged valid when every axis' std is below this.
+  double valid_sigma_radps = 2.0e-3;
+  /// An axis counts as converged when its std is below this.
+  double converged_sigma_radps = 1.0e-3;
+  /// A step longer than this is a gap: no propagation across it; the
+  /// attitude is re-initialized from the accelerometer.
+  double max_gap_s = 0.05;
+  /// Error-state mode only: remove the yaw direction from the covariance
+  /// after each step (exact marginalization: world yaw is never measured and
+  /// does not feed back into tilt). false keeps it (yaw variance grows).
+  bool marginalize_yaw = true;
+
+  static GyroBiasConfig fromYaml(const ConfigNode& node);
+};
+
+std::string toString(FilterMode mode);
+
+}  // namespace lmsckf::bias
