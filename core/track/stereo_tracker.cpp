@@ -304,15 +304,20 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
       ++stats_.rejected_epipolar;
       continue;
     }
+    // Depth check: too close is an outlier; "behind" is accepted only within
+    // one pixel of disparity noise of infinity (a far point), depth unknown.
     const std::optional<double> depth = triangulateDepth(R_C1_C0_, t_C1_C0_, tracks[i].xy0, x1);
-    if (!depth || *depth < config_.stereo_min_depth_m) {
+    // Parallel rays (nullopt) are a point at infinity.
+    const double disparity_px = depth ? m1.fu() * t_C1_C0_.norm() / *depth : 0.0;
+    const bool far = !depth || (*depth < 0.0 && disparity_px > -1.0);
+    if (!far && *depth < config_.stereo_min_depth_m) {
       ++stats_.rejected_depth;
       continue;
     }
     tracks[i].has_cam1 = true;
     tracks[i].uv1 = p1[i];
     tracks[i].xy1 = x1;
-    tracks[i].depth_m = *depth;
+    tracks[i].depth_m = far ? 0.0 : *depth;
     epi.push_back(e_px);
   }
 

@@ -1,0 +1,41 @@
+# Stereo feature tracker (lmsckf::track::TrackerConfig), EuRoC defaults.
+# Every key is optional; unknown keys are errors. See docs/tracker.md.
+
+# Detection: FAST in a grid, only in cells that lack features
+grid_rows: 4
+grid_cols: 5
+grid_min_per_cell: 6        # detect in a cell holding fewer tracks than this
+grid_max_per_cell: 10       # a cell never holds more (longest tracks kept)
+max_features: 200
+fast_threshold: 10
+min_distance_px: 12.0
+detect_border_px: 10
+
+# Pyramidal KLT (pyramids built once per image, reused by every KLT call)
+klt_window_px: 15
+pyramid_levels: 3
+klt_max_iterations: 30
+klt_epsilon: 0.01
+klt_min_eig: 0.0001
+forward_backward_check: true
+forward_backward_px: 1.0
+track_border_px: 3
+
+# Stereo matching, left -> right, epipolar check E = [t]x R
+stereo_epipolar_px: 2.0
+stereo_default_depth_m: 0.0   # seed depth for new features; 0 = infinitely far
+stereo_min_depth_m: 0.1
+require_stereo_for_new: true
+
+# Gyro-aided two-point RANSAC on both cameras
+ransac_threshold_px: 2.0
+ransac_max_iterations: 100
+ransac_confidence: 0.995
+ransac_static_motion_px: 0.5
+
+# Gyro prior
+imu_max_gap_s: 0.025
+imu_buffer_size: 2000
+
+# Track lifetime (0 = unlimited)
+max_track_age: 0

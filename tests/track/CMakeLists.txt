@@ -1,0 +1,4 @@
+lmsckf_gtest(NAME test_track
+  SOURCES test_tracker_config.cpp test_gyro_integrator.cpp test_two_point_ransac.cpp test_stereo_geometry.cpp
+          test_stereo_tracker_synthetic.cpp test_stereo_tracker_real.cpp
+  DEPS lmsckf_track lmsckf_dataset)

@@ -1,0 +1,190 @@
+// StereoTracker on synthetic images with known motion: a pure rotation
+// (image warped by the homography K R K^-1, points at infinity), mono
+// continuation, IMU gaps and bad input.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <set>
+
+#include "common/error.h"
+#include "common/math.h"
+#include "synthetic_rig.h"
+#include "track/grid_detector.h"
+#include "track/stereo_tracker.h"
+
+using namespace lmsckf;
+using lmsckf::track::StereoTracker;
+using lmsckf::track::TrackerConfig;
+
+namespace {
+
+constexpr int64_t kT0 = 1'000'000'000;
+constexpr int64_t kDt = 50'000'000;  // 20 Hz
+
+struct RotationScene {
+  StereoCalibration calib = test::pinholeRig();
+  cv::Mat texture = test::proceduralTexture(752, 480, 11);
+  Eigen::Vector3d w_C0_radps{0.2, 0.9, 0.3};  // about 3 degrees in 50 ms
+
+  Eigen::Matrix3d R_C1_C0() const { return calib.T_C1_C0().rotation(); }
+  /// Rotation of cam0 at frame k relative to frame 0: R_Ck_C0 = exp(-w k dt).
+  Eigen::Matrix3d R_Ck_C0first(int k) const { return expSO3(-w_C0_radps * (k * kDt * 1e-9)); }
+  cv::Mat warp(const Eigen::Matrix3d& R) const {
+    cv::Mat out;
+    cv::warpPerspective(texture, out, test::rotationHomography(calib.cam0.model, R), texture.size(), cv::INTER_LINEAR,
+                        cv::BORDER_CONSTANT, cv::Scalar(110));
+    return out;
+  }
+  StereoImages frame(int k, bool with_cam1 = true) const {
+    StereoImages s;
+    s.t_ns = kT0 + k * kDt;
+    s.cam0 = warp(R_Ck_C0first(k));
+    if (with_cam1) s.cam1 = warp(R_C1_C0() * R_Ck_C0first(k));
+    return s;
+  }
+  void feedImu(StereoTracker& t, int64_t from_ns, int64_t to_ns) const {
+    const Eigen::Vector3d w_I = calib.T_C0_I().rotation().transpose() * w_C0_radps;
+    for (int64_t ts = from_ns; ts <= to_ns; ts += 5'000'000) {
+      ImuSample s;
+      s.t_ns = ts;
+      s.gyro_radps = w_I;
+      t.addImu(s);
+    }
+  }
+  /// True pixel in frame k of a point seen at uv in frame 0 (cam0).
+  Eigen::Vector2d truthPixel(const Eigen::Vector2d& uv0, int k) const {
+    const Eigen::Vector3d b = R_Ck_C0first(k) * calib.cam0.model.pixelToNormalized(uv0).homogeneous();
+    return calib.cam0.model.normalizedToPixel(b.head<2>() / b.z());
+  }
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 1e9;
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+TEST(StereoTrackerSynthetic, GyroPredictionMatchesPureRotation) {
+  const RotationScene sc;
+  StereoTracker tracker(sc.calib, TrackerConfig{});
+  sc.feedImu(tracker, kT0 - 20'000'000, kT0 + 3 * kDt);
+  const FeatureFrame f0 = tracker.track(sc.frame(0));
+  ASSERT_GT(f0.features.size(), 150u);
+  EXPECT_GT(tracker.lastStats().stereo_matched, 150);
+  std::map<uint64_t, Eigen::Vector2d> first;
+  for (const auto& f : f0.features) first[f.id] = f.uv0_px;
+
+  for (int k = 1; k <= 2; ++k) {
+    const FeatureFrame fk = tracker.track(sc.frame(k));
+    const auto& st = tracker.lastStats();
+    EXPECT_TRUE(st.prior_used);
+    EXPECT_FALSE(st.imu_gap);
+    EXPECT_NEAR(st.prior_rotation_deg, sc.w_C0_radps.norm() * 0.05 * 180 / M_PI, 1e-6);
+    // The prediction lands where KLT finds the feature (only interpolation
+    // and KLT noise left), while the motion itself is ~24 px.
+    EXPECT_LT(st.prediction_error_px_median, 0.15) << "frame " << k;
+    std::vector<double> err;
+    for (const auto& f : fk.features) {
+      if (!first.count(f.id)) continue;
+      EXPECT_EQ(f.age, uint32_t(k + 1));
+      err.push_back((f.uv0_px - sc.truthPixel(first[f.id], k)).norm());
+    }
+    ASSERT_GT(err.size(), 120u);
+    EXPECT_LT(median(err), 0.25);  // bilinear warp + KLT, accumulated over k frames
+    EXPECT_LT(*std::max_element(err.begin(), err.end()), 1.0);
+    EXPECT_GT(st.stereo_matched, 120);
+    EXPECT_LT(st.stereo_epipolar_px_median, 0.1);
+    // Nothing is an outlier in a pure rotation.
+    EXPECT_LE(st.rejected_ransac_cam0 + st.rejected_forward_backward, 2);
+  }
+}
+
+TEST(StereoTrackerSynthetic, ImuGapMeansNoPriorFlaggedAndTrackingContinues) {
+  const RotationScene sc;
+  StereoTracker tracker(sc.calib, TrackerConfig{});
+  tracker.track(sc.frame(0));  // no IMU at all yet
+  const FeatureFrame f1 = tracker.track(sc.frame(1));
+  const auto& st = tracker.lastStats();
+  EXPECT_FALSE(st.prior_used);
+  EXPECT_TRUE(st.imu_gap);
+  EXPECT_GT(st.prediction_error_px_median, 15.0);  // prediction = last position: the whole motion
+  EXPECT_GT(st.tracked, 100);                      // the pyramid still finds them
+  // IMU arriving again restores the prior.
+  sc.feedImu(tracker, kT0 + kDt, kT0 + 2 * kDt);
+  tracker.track(sc.frame(2));
+  EXPECT_TRUE(tracker.lastStats().prior_used);
+  EXPECT_FALSE(tracker.lastStats().imu_gap);
+  (void)f1;
+}
+
+TEST(StereoTrackerSynthetic, MissingRightImageContinuesMono) {
+  const RotationScene sc;
+  StereoTracker tracker(sc.calib, TrackerConfig{});
+  sc.feedImu(tracker, kT0 - 20'000'000, kT0 + 3 * kDt);
+  const FeatureFrame f0 = tracker.track(sc.frame(0));
+  const FeatureFrame f1 = tracker.track(sc.frame(1, /*with_cam1=*/false));
+  const auto& st = tracker.lastStats();
+  EXPECT_FALSE(st.has_cam1);
+  EXPECT_EQ(st.stereo_matched, 0);
+  ASSERT_GT(f1.features.size(), 100u);
+  for (const auto& f : f1.features) EXPECT_FALSE(f.has_cam1);
+  std::set<uint64_t> ids0;
+  for (const auto& f : f0.features) ids0.insert(f.id);
+  size_t continued = 0;
+  for (const auto& f : f1.features) continued += ids0.count(f.id);
+  EXPECT_GT(continued, 0.8 * f0.features.size());  // the rest rotated out of view
+  // The right image comes back: stereo again for the same tracks.
+  const FeatureFrame f2 = tracker.track(sc.frame(2));
+  EXPECT_TRUE(tracker.lastStats().has_cam1);
+  EXPECT_GT(tracker.lastStats().stereo_matched, 120);
+  (void)f2;
+}
+
+TEST(StereoTrackerSynthetic, BadInputThrowsInputError) {
+  const RotationScene sc;
+  StereoTracker tracker(sc.calib, TrackerConfig{});
+  StereoImages s = sc.frame(0);
+  StereoImages wrong_size = s;
+  cv::resize(s.cam0, wrong_size.cam0, cv::Size(640, 480));
+  EXPECT_THROW(tracker.track(wrong_size), InputError);
+  StereoImages wrong_type = s;
+  s.cam0.convertTo(wrong_type.cam0, CV_32F);
+  EXPECT_THROW(tracker.track(wrong_type), InputError);
+  StereoImages no_left = s;
+  no_left.cam0 = cv::Mat();
+  EXPECT_THROW(tracker.track(no_left), InputError);
+  StereoImages bad_right = s;
+  bad_right.cam1 = cv::Mat(100, 100, CV_8UC1, cv::Scalar(0));
+  EXPECT_THROW(tracker.track(bad_right), InputError);
+  tracker.track(s);
+  EXPECT_THROW(tracker.track(s), InputError);  // same stamp again
+  StereoCalibration broken = sc.calib;
+  broken.cam1.model = CameraModel();
+  EXPECT_THROW(StereoTracker(broken, TrackerConfig{}), InputError);
+  TrackerConfig bad_cfg;
+  bad_cfg.grid_min_per_cell = 50;
+  EXPECT_THROW(StereoTracker(sc.calib, bad_cfg), ConfigError);
+}
+
+TEST(StereoTrackerSynthetic, GridBudgetAndMaxFeaturesHold) {
+  const RotationScene sc;
+  TrackerConfig cfg;
+  cfg.max_features = 60;
+  cfg.grid_max_per_cell = 5;
+  cfg.grid_min_per_cell = 3;
+  StereoTracker tracker(sc.calib, cfg);
+  sc.feedImu(tracker, kT0 - 20'000'000, kT0 + 3 * kDt);
+  for (int k = 0; k < 3; ++k) {
+    const FeatureFrame f = tracker.track(sc.frame(k));
+    EXPECT_LE(int(f.features.size()), 60);
+    std::map<int, int> per_cell;
+    const lmsckf::track::GridLayout g(752, 480, cfg.grid_rows, cfg.grid_cols);
+    for (const auto& o : f.features) ++per_cell[g.cellOf(cv::Point2f(float(o.uv0_px.x()), float(o.uv0_px.y())))];
+    for (const auto& [cell, n] : per_cell) EXPECT_LE(n, 5) << "cell " << cell;
+    std::set<uint64_t> ids;
+    for (const auto& o : f.features) EXPECT_TRUE(ids.insert(o.id).second);
+  }
+}

@@ -1,0 +1,52 @@
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "track/tracker_config.h"
+
+using lmsckf::ConfigError;
+using lmsckf::ConfigNode;
+using lmsckf::track::TrackerConfig;
+
+TEST(TrackerConfig, DefaultsAreValidAndEmptyYamlGivesDefaults) {
+  EXPECT_NO_THROW(TrackerConfig{}.validate());
+  const TrackerConfig c = TrackerConfig::fromYaml(ConfigNode::parse("{}"));
+  EXPECT_EQ(c.grid_rows, TrackerConfig{}.grid_rows);
+  EXPECT_EQ(c.max_features, 200);
+}
+
+TEST(TrackerConfig, ReadsKeys) {
+  const TrackerConfig c = TrackerConfig::fromYaml(
+      ConfigNode::parse("grid_rows: 6\nfast_threshold: 25\nforward_backward_check: false\nstereo_epipolar_px: 1.5\n"));
+  EXPECT_EQ(c.grid_rows, 6);
+  EXPECT_EQ(c.fast_threshold, 25);
+  EXPECT_FALSE(c.forward_backward_check);
+  EXPECT_DOUBLE_EQ(c.stereo_epipolar_px, 1.5);
+}
+
+TEST(TrackerConfig, UnknownKeyIsAnErrorNamingIt) {
+  try {
+    TrackerConfig::fromYaml(ConfigNode::parse("grid_rowz: 3\n", "tracker.yaml"));
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("grid_rowz"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tracker.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("fast_threshold: 0\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("klt_window_px: 14\n")), ConfigError);  // even
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("grid_min_per_cell: 9\ngrid_max_per_cell: 4\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("ransac_confidence: 1.5\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_epipolar_px: -1\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("pyramid_levels: abc\n")), ConfigError);
+  TrackerConfig c;
+  c.klt_window_px = 4;
+  EXPECT_THROW(c.validate(), ConfigError);
+}
+
+TEST(TrackerConfig, ShippedParameterFileLoads) {
+  const std::string file = std::string(LMSCKF_SOURCE_DIR) + "/launch_cfg/params/tracker.yaml";
+  const TrackerConfig c = TrackerConfig::fromYaml(ConfigNode::loadFile(file));
+  EXPECT_EQ(c.max_features, TrackerConfig{}.max_features);
+}
