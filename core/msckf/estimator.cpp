@@ -1,0 +1,348 @@
+#include "msckf/estimator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "common/math.h"
+#include "msckf/augmentation.h"
+#include "msckf/initialization.h"
+#include "msckf/update.h"
+
+namespace lmsckf::msckf {
+
+namespace {
+
+bool finite(const ImuSample& s) {
+  return s.gyro_radps.allFinite() && s.acc_mps2.allFinite();
+}
+
+// The measurement at t from a time-ordered buffer: interpolated between its
+// neighbours, held constant beyond the ends.
+ImuSample sampleAt(const std::deque<ImuSample>& buf, int64_t t_ns) {
+  ImuSample out;
+  out.t_ns = t_ns;
+  if (buf.empty()) return out;
+  auto it = std::upper_bound(buf.begin(), buf.end(), t_ns, [](int64_t t, const ImuSample& s) { return t < s.t_ns; });
+  if (it == buf.begin()) {
+    out = buf.front();
+  } else if (it == buf.end()) {
+    out = buf.back();
+  } else {
+    return interpolateImu(*std::prev(it), *it, t_ns);
+  }
+  out.t_ns = t_ns;
+  return out;
+}
+
+}  // namespace
+
+Estimator::Estimator(const StereoCalibration& calibration, const MsckfConfig& config)
+    : calib_(calibration),
+      config_(config),
+      noise_(imuNoiseFrom(calibration.imu, config)),
+      chi2_(config.chi2_confidence),
+      health_(config) {
+  const double fu = calib_.cam0.model.fu() > 0.0 ? calib_.cam0.model.fu() : 458.0;
+  ctx_.T_C1_C0 = calib_.T_C1_C0();
+  ctx_.sigma2 = std::pow(config_.pixel_noise_px / fu, 2);
+  ctx_.g_G = gravityVector(config_.gravity_mps2);
+  ctx_.triangulation.max_reproj_norm = config_.triangulation_max_reproj_px / fu;
+  ctx_.triangulation.min_parallax = config_.triangulation_min_parallax;
+  ctx_.triangulation.min_depth_m = config_.triangulation_min_depth_m;
+  ctx_.triangulation.max_depth_m = config_.triangulation_max_depth_m;
+  ctx_.triangulation.max_iterations = config_.triangulation_max_iterations;
+  const Eigen::Isometry3d T_C0_I = calib_.T_C0_I();
+  extrinsics_.q_C0_I = JplQuaternion::fromRotationMatrix(T_C0_I.linear());
+  extrinsics_.p_I_C0 = -T_C0_I.linear().transpose() * T_C0_I.translation();
+  T_B_I_ = calib_.imu.T_B_I;
+  status_.message = "waiting for IMU data";
+}
+
+bool Estimator::rejectInput(const std::string& what) {
+  ++status_.rejected_inputs;
+  status_.last_error = what;
+  return false;
+}
+
+void Estimator::addImu(const ImuSample& s) {
+  if (!finite(s)) {
+    rejectInput("imu: non-finite sample at t_ns=" + std::to_string(s.t_ns));
+    return;
+  }
+  if (have_imu_ && s.t_ns <= last_imu_t_ns_) {
+    rejectInput("imu: time not increasing (" + std::to_string(s.t_ns) + " <= " + std::to_string(last_imu_t_ns_) + ")");
+    return;
+  }
+  have_imu_ = true;
+  last_imu_t_ns_ = s.t_ns;
+  ++status_.imu_samples;
+  history_imu_.push_back(s);
+  const int64_t keep_ns = toNanoseconds(config_.still_window_s + 0.2);
+  while (!history_imu_.empty() && history_imu_.front().t_ns < s.t_ns - keep_ns) history_imu_.pop_front();
+  if (!initialized_) return;
+  pending_imu_.push_back(s);
+  integrateNominal(rate_state_, rate_prev_, s, ctx_.g_G);
+  rate_prev_ = s;
+}
+
+void Estimator::addGyroBias(const GyroBiasEstimate& e) {
+  if (!e.bias_radps.allFinite() || !e.covariance_radps2.allFinite() ||
+      (e.covariance_radps2.diagonal().array() <= 0.0).any()) {
+    rejectInput("gyro_bias: non-finite value or non-positive covariance at t_ns=" + std::to_string(e.t_ns));
+    return;
+  }
+  if (bias_ && e.t_ns < bias_->t_ns) {
+    rejectInput("gyro_bias: time going backwards at t_ns=" + std::to_string(e.t_ns));
+    return;
+  }
+  if (e.valid) bias_ = e;
+}
+
+bool Estimator::propagateTo(int64_t t_ns) {
+  const int64_t last = pending_imu_.empty() ? prev_imu_.t_ns : pending_imu_.back().t_ns;
+  if (last < t_ns - toNanoseconds(config_.max_imu_extrapolation_s))
+    return rejectInput("features: IMU lags the frame at t_ns=" + std::to_string(t_ns) + " by " +
+                       std::to_string(toSeconds(t_ns - last)) + " s");
+  while (!pending_imu_.empty() && pending_imu_.front().t_ns <= t_ns) {
+    propagate(x_, prev_imu_, pending_imu_.front(), noise_, ctx_.g_G, config_.observability_constraint);
+    prev_imu_ = pending_imu_.front();
+    pending_imu_.pop_front();
+  }
+  if (prev_imu_.t_ns < t_ns) {
+    ImuSample end = pending_imu_.empty() ? prev_imu_ : interpolateImu(prev_imu_, pending_imu_.front(), t_ns);
+    end.t_ns = t_ns;
+    propagate(x_, prev_imu_, end, noise_, ctx_.g_G, config_.observability_constraint);
+    prev_imu_ = end;
+  }
+  return true;
+}
+
+void Estimator::startFilter(const ImuState& imu_in, const Eigen::MatrixXd& P) {
+  ImuState imu = imu_in;
+  imu.q_I_G_null = imu.q_I_G;
+  imu.v_G_I_null = imu.v_G_I;
+  imu.p_G_I_null = imu.p_G_I;
+  x_ = FilterState();
+  x_.imu = imu;
+  x_.P = P;
+  features_.clear();
+  prev_imu_ = sampleAt(history_imu_, imu.t_ns);
+  pending_imu_.clear();
+  for (const ImuSample& s : history_imu_)
+    if (s.t_ns > imu.t_ns) pending_imu_.push_back(s);
+  initialized_ = true;
+  health_.reset();
+  status_.initialized = true;
+  status_.init_t_ns = imu.t_ns;
+  resetImuRateState();
+}
+
+void Estimator::initializeAt(const ImuState& imu_in) {
+  ImuState imu = imu_in;
+  imu.q_C0_I = extrinsics_.q_C0_I;
+  imu.p_I_C0 = extrinsics_.p_I_C0;
+  startFilter(imu, initialCovariance(imu, config_, std::nullopt, config_.init_sigma_velocity_mps));
+  status_.message = "initialized from a given state";
+}
+
+void Estimator::tryInitialize(int64_t t_ns) {
+  if (!have_imu_ || last_imu_t_ns_ < t_ns - toNanoseconds(config_.max_imu_extrapolation_s)) {
+    status_.message = "waiting for IMU data up to the frame";
+    return;
+  }
+  const StillnessReport rep = detectStill(history_imu_, t_ns, config_);
+  if (!rep.still) {
+    status_.message = "not initialized, waiting for a still window: " + rep.reason;
+    return;
+  }
+  std::optional<GyroBiasEstimate> bias;
+  if (config_.gyro_bias_fusion != GyroBiasFusion::kOff && bias_ && bias_->valid) bias = bias_;
+  ImuState imu;
+  Eigen::MatrixXd P;
+  staticInitialState(rep, t_ns, config_, extrinsics_, bias, imu, P);
+  startFilter(imu, P);
+  if (bias) bias_used_t_ns_ = bias->t_ns;
+  std::ostringstream os;
+  os << "initialized (static, acc std " << rep.acc_std_mps2 << " m/s^2, gyro std " << rep.gyro_std_radps
+     << " rad/s, gyro bias from " << (bias ? "the corrector" : "the still window") << ")";
+  status_.message = os.str();
+}
+
+void Estimator::forceReset(const std::string& reason) {
+  ++status_.divergences;
+  status_.last_divergence = reason;
+  onlineReset(reason);
+}
+
+void Estimator::onlineReset(const std::string& reason) {
+  if (!config_.reset_on_divergence) return;
+  ++status_.resets;
+  const ImuState& s = x_.imu;
+  const bool state_finite = s.q_I_G.coeffs().allFinite() && s.p_G_I.allFinite() && s.v_G_I.allFinite() &&
+                            s.b_g.allFinite() && s.b_a.allFinite();
+  if (!state_finite) {
+    // Nothing to keep: start over from a still window.
+    initialized_ = false;
+    status_.initialized = false;
+    x_ = FilterState();
+    features_.clear();
+    pending_imu_.clear();
+    status_.message = "reset after divergence (" + reason + "): waiting for a still window";
+    return;
+  }
+  // Online reset: keep the pose (continuity of the trajectory and of the world
+  // frame), drop the window and the correlations, re-open the covariance.
+  ImuState r = s;
+  const StillnessReport still = detectStill(history_imu_, s.t_ns, config_);
+  if (still.still || r.v_G_I.norm() > config_.max_velocity_mps) r.v_G_I.setZero();
+  if (r.b_g.norm() > 0.1) r.b_g = (bias_ && bias_->valid) ? bias_->bias_radps : Eigen::Vector3d::Zero();
+  if (r.b_a.norm() > 1.0) r.b_a.setZero();
+  if (still.still) r.b_g = still.mean_gyro_radps;
+  MsckfConfig wide = config_;
+  wide.init_sigma_roll_pitch_rad = std::max(config_.init_sigma_roll_pitch_rad, 0.05);
+  wide.init_sigma_yaw_rad = std::max(config_.init_sigma_yaw_rad, 0.01);
+  const double vel_sigma = still.still ? config_.init_sigma_velocity_mps : 1.0;
+  const Eigen::MatrixXd P = initialCovariance(r, wide, std::nullopt, vel_sigma);
+  const int64_t keep_t = r.t_ns;
+  // startFilter rebuilds pending samples from the history: keep those newer than the state.
+  startFilter(r, P);
+  prev_imu_ = sampleAt(history_imu_, keep_t);
+  status_.message = "online reset after divergence: " + reason;
+}
+
+void Estimator::resetImuRateState() {
+  rate_state_ = x_.imu;
+  rate_prev_ = prev_imu_;
+  for (const ImuSample& s : pending_imu_) {
+    integrateNominal(rate_state_, rate_prev_, s, ctx_.g_G);
+    rate_prev_ = s;
+  }
+}
+
+std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (have_frame_ && frame.t_ns <= last_frame_t_ns_) {
+    rejectInput("features: time not increasing (" + std::to_string(frame.t_ns) +
+                " <= " + std::to_string(last_frame_t_ns_) + ")");
+    return std::nullopt;
+  }
+  const int64_t t = frame.t_ns;
+  if (!initialized_) {
+    tryInitialize(t);
+    if (!initialized_) {
+      have_frame_ = true;
+      last_frame_t_ns_ = t;
+      return std::nullopt;
+    }
+  } else if (!propagateTo(t)) {
+    return std::nullopt;
+  }
+  have_frame_ = true;
+  last_frame_t_ns_ = t;
+  ++status_.frames;
+
+  // Continuous gyro-bias pseudo-measurement z = b_g + n, n ~ N(0, s * C).
+  if (config_.gyro_bias_fusion == GyroBiasFusion::kContinuous && bias_ && bias_->valid &&
+      bias_->t_ns != bias_used_t_ns_) {
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3, x_.dim());
+    H.block<3, 3>(0, kBg).setIdentity();
+    linearUpdate(x_, H, bias_->bias_radps - x_.imu.b_g, config_.gyro_bias_cov_scale * bias_->covariance_radps2);
+    bias_used_t_ns_ = bias_->t_ns;
+  }
+
+  augmentState(x_, t);
+  std::vector<uint64_t> ids;
+  ids.reserve(frame.features.size());
+  int tracked = 0, bad = 0;
+  for (const FeatureObservation& o : frame.features) {
+    if (!o.xy0_norm.allFinite() || (o.has_cam1 && !o.xy1_norm.allFinite())) {
+      ++bad;
+      continue;
+    }
+    StereoObservation z;
+    z.xy0 = o.xy0_norm;
+    z.has_cam1 = o.has_cam1;
+    z.xy1 = o.xy1_norm;
+    auto it = features_.find(o.id);
+    if (it != features_.end()) {
+      ++tracked;
+    } else {
+      it = features_.emplace(o.id, Feature()).first;
+      it->second.id = o.id;
+    }
+    it->second.observations[t] = z;
+    ids.push_back(o.id);
+  }
+  if (bad > 0)
+    rejectInput("features: " + std::to_string(bad) + " non-finite observations dropped at t_ns=" + std::to_string(t));
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const double tracking_rate = ids.empty() ? 0.0 : static_cast<double>(tracked) / static_cast<double>(ids.size());
+
+  ctx_.config = &config_;
+  ctx_.chi2 = &chi2_;
+  UpdateStats stats = updateWithLostFeatures(x_, features_, ids, ctx_);
+  stats.add(pruneWindow(x_, features_, tracking_rate, ctx_));
+  status_.last_update = stats;
+  status_.total_features_used += static_cast<uint64_t>(stats.used);
+  status_.total_chi2_rejects += static_cast<uint64_t>(stats.chi2_rejected);
+
+  const std::string why = health_.check(x_, stats);
+  if (!why.empty()) {
+    ++status_.divergences;
+    status_.last_divergence = why;
+    onlineReset(why);
+    if (!initialized_) return std::nullopt;
+  }
+  status_.window_size = static_cast<int>(x_.clones.size());
+  status_.map_features = static_cast<int>(features_.size());
+  resetImuRateState();
+  OdometryEstimate out = toOdometry(x_.imu, prev_imu_);
+
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  total_ms_ += ms;
+  status_.last_frame_ms = ms;
+  status_.mean_frame_ms = total_ms_ / static_cast<double>(status_.frames);
+  status_.max_frame_ms = std::max(status_.max_frame_ms, ms);
+  return out;
+}
+
+std::optional<OdometryEstimate> Estimator::imuRatePose() const {
+  if (!initialized_) return std::nullopt;
+  return toOdometry(rate_state_, rate_prev_);
+}
+
+OdometryEstimate Estimator::toOdometry(const ImuState& s, const ImuSample& last_imu) const {
+  OdometryEstimate o;
+  o.t_ns = s.t_ns;
+  const Eigen::Matrix3d R_I_G = s.R_I_G();
+  const Eigen::Matrix3d R_G_I = R_I_G.transpose();
+  const Eigen::Isometry3d T_I_B = T_B_I_.inverse();
+  const Eigen::Matrix3d R_I_B = T_I_B.linear(), R_B_I = R_I_B.transpose();
+  const Eigen::Vector3d p_I_B = T_I_B.translation();
+  o.p_W_B = s.p_G_I + R_G_I * p_I_B;
+  o.q_W_B_hamilton = Eigen::Quaterniond(R_G_I * R_I_B).normalized();
+  const Eigen::Vector3d w_I = last_imu.gyro_radps - s.b_g;
+  o.v_B_mps = R_B_I * (R_I_G * s.v_G_I + w_I.cross(p_I_B));
+  o.w_B_radps = R_B_I * w_I;
+
+  // Pose: dp_B = dp - R_G_I [p_I_B]x dtheta; rotation perturbation in W: dphi = R_G_I dtheta.
+  const Eigen::Matrix<double, kImuDim, kImuDim> P = x_.P.topLeftCorner<kImuDim, kImuDim>();
+  Eigen::Matrix<double, 6, kImuDim> Jp = Eigen::Matrix<double, 6, kImuDim>::Zero();
+  Jp.block<3, 3>(0, kPos).setIdentity();
+  Jp.block<3, 3>(0, kTheta) = -R_G_I * skew(p_I_B);
+  Jp.block<3, 3>(3, kTheta) = R_G_I;
+  o.pose_covariance = Jp * P * Jp.transpose();
+  // Twist: dv_B = R_B_I (R_I_G dv + [R_I_G v]x dtheta); dw_B = -R_B_I db_g (+ gyro noise).
+  Eigen::Matrix<double, 6, kImuDim> Jt = Eigen::Matrix<double, 6, kImuDim>::Zero();
+  Jt.block<3, 3>(0, kVel) = R_B_I * R_I_G;
+  Jt.block<3, 3>(0, kTheta) = R_B_I * skew(R_I_G * s.v_G_I);
+  Jt.block<3, 3>(3, kBg) = -R_B_I;
+  o.twist_covariance = Jt * P * Jt.transpose();
+  o.twist_covariance.bottomRightCorner<3, 3>().diagonal().array() += noise_.gyro_var * calib_.imu.rate_hz;
+  return o;
+}
+
+}  // namespace lmsckf::msckf

@@ -1,0 +1,107 @@
+#pragma once
+// The stereo MSCKF backend: feed IMU samples, gyro-bias estimates and the
+// tracker's feature frames in timestamp order; get odometry at camera rate
+// (addFeatures) and an IMU-rate propagated pose (imuRatePose).
+// Deterministic: no threads, no randomness. Bad input (NaN, time going
+// backwards) is rejected and reported in status(); nothing throws at run time.
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/feature_frame.h"
+#include "common/gyro_bias_estimate.h"
+#include "common/odometry.h"
+#include "common/types.h"
+#include "dataset/calibration.h"
+#include "msckf/chi2.h"
+#include "msckf/feature.h"
+#include "msckf/health.h"
+#include "msckf/msckf_config.h"
+#include "msckf/propagation.h"
+#include "msckf/state.h"
+#include "msckf/window.h"
+
+namespace lmsckf::msckf {
+
+struct EstimatorStatus {
+  bool initialized = false;
+  std::string message;  ///< what the estimator is doing / waiting for
+  uint64_t imu_samples = 0;
+  uint64_t frames = 0;           ///< feature frames accepted
+  uint64_t rejected_inputs = 0;  ///< IMU samples / frames / bias estimates rejected
+  std::string last_error;        ///< why the last input was rejected
+  int divergences = 0;           ///< divergence detections
+  int resets = 0;                ///< online resets performed
+  std::string last_divergence;   ///< reason of the last one
+  int window_size = 0;           ///< clones in the window
+  int map_features = 0;          ///< tracks held in the map
+  UpdateStats last_update;       ///< counters of the last frame's updates
+  uint64_t total_features_used = 0;
+  uint64_t total_chi2_rejects = 0;
+  double last_frame_ms = 0.0;  ///< backend time of the last frame (propagation + update)
+  double mean_frame_ms = 0.0;
+  double max_frame_ms = 0.0;
+  int64_t init_t_ns = 0;  ///< stamp of the last (re-)initialization
+};
+
+class Estimator {
+ public:
+  Estimator(const StereoCalibration& calibration, const MsckfConfig& config);
+
+  void addImu(const ImuSample& sample);
+  void addGyroBias(const GyroBiasEstimate& estimate);
+  /// Camera-rate output: the pose at frame.t_ns (after the update), or
+  /// nullopt while not initialized / when the frame was rejected.
+  std::optional<OdometryEstimate> addFeatures(const FeatureFrame& frame);
+  /// The latest state propagated with every IMU sample received since the
+  /// last frame (for planners); nullopt while not initialized.
+  std::optional<OdometryEstimate> imuRatePose() const;
+  EstimatorStatus status() const { return status_; }
+
+  /// Starts the filter at a given state (tests, ground-truth starts). The
+  /// extrinsics of `imu` are replaced by the calibration's.
+  void initializeAt(const ImuState& imu);
+  /// Forces the online reset (tests of the health path).
+  void forceReset(const std::string& reason);
+
+  const FilterState& filterState() const { return x_; }
+  const MsckfConfig& config() const { return config_; }
+  Eigen::Isometry3d T_C1_C0() const { return ctx_.T_C1_C0; }
+
+ private:
+  bool rejectInput(const std::string& what);
+  bool propagateTo(int64_t t_ns);
+  void tryInitialize(int64_t t_ns);
+  void startFilter(const ImuState& imu, const Eigen::MatrixXd& P);
+  void onlineReset(const std::string& reason);
+  void resetImuRateState();
+  OdometryEstimate toOdometry(const ImuState& s, const ImuSample& last_imu) const;
+
+  StereoCalibration calib_;
+  MsckfConfig config_;
+  ImuNoise noise_;
+  Chi2Table chi2_;
+  UpdateContext ctx_;
+  HealthMonitor health_;
+  ImuState extrinsics_;  ///< calibration's q_C0_I, p_I_C0
+  Eigen::Isometry3d T_B_I_ = Eigen::Isometry3d::Identity();
+
+  FilterState x_;
+  FeatureMap features_;
+  bool initialized_ = false;
+  std::deque<ImuSample> pending_imu_;  ///< samples newer than the filter time
+  std::deque<ImuSample> history_imu_;  ///< the last still_window_s (still detector, resets)
+  ImuSample prev_imu_;                 ///< measurement at the filter time
+  ImuState rate_state_;                ///< IMU-rate propagated copy
+  ImuSample rate_prev_;
+  int64_t last_imu_t_ns_ = 0;
+  int64_t last_frame_t_ns_ = 0;
+  bool have_imu_ = false, have_frame_ = false;
+  std::optional<GyroBiasEstimate> bias_;  ///< latest valid corrector estimate
+  int64_t bias_used_t_ns_ = -1;
+  double total_ms_ = 0.0;
+  EstimatorStatus status_;
+};
+
+}  // namespace lmsckf::msckf

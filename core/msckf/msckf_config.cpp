@@ -1,0 +1,79 @@
+#include "msckf/msckf_config.h"
+
+namespace lmsckf::msckf {
+
+std::string toString(GyroBiasFusion mode) {
+  switch (mode) {
+    case GyroBiasFusion::kOff:
+      return "off";
+    case GyroBiasFusion::kInitial:
+      return "initial";
+    case GyroBiasFusion::kContinuous:
+      return "continuous";
+  }
+  return "off";
+}
+
+MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
+  MsckfConfig c;
+  n.readInRange("gravity_mps2", c.gravity_mps2, 9.0, 10.5);
+  n.readInRange("gyro_noise_scale", c.gyro_noise_scale, 1e-3, 1e3);
+  n.readInRange("gyro_bias_noise_scale", c.gyro_bias_noise_scale, 1e-3, 1e3);
+  n.readInRange("acc_noise_scale", c.acc_noise_scale, 1e-3, 1e3);
+  n.readInRange("acc_bias_noise_scale", c.acc_bias_noise_scale, 1e-3, 1e3);
+  n.readInRange("max_imu_extrapolation_s", c.max_imu_extrapolation_s, 0.0, 1.0);
+
+  n.readInRange("pixel_noise_px", c.pixel_noise_px, 0.01, 20.0);
+  n.readInRange("min_track_length", c.min_track_length, 2, 1000);
+  n.readInRange("triangulation_max_reproj_px", c.triangulation_max_reproj_px, 0.1, 100.0);
+  n.readInRange("triangulation_min_parallax", c.triangulation_min_parallax, 0.0, 1.0);
+  n.readInRange("triangulation_min_depth_m", c.triangulation_min_depth_m, 0.01, 10.0);
+  n.readInRange("triangulation_max_depth_m", c.triangulation_max_depth_m, 1.0, 1e4);
+  n.readInRange("triangulation_max_iterations", c.triangulation_max_iterations, 1, 100);
+  n.readInRange("chi2_confidence", c.chi2_confidence, 0.5, 0.9999);
+
+  n.readInRange("max_clones", c.max_clones, 4, 200);
+  n.readInRange("prune_rotation_rad", c.prune_rotation_rad, 0.0, 3.15);
+  n.readInRange("prune_translation_m", c.prune_translation_m, 0.0, 100.0);
+  n.readInRange("prune_tracking_rate", c.prune_tracking_rate, 0.0, 1.0);
+
+  n.read("observability_constraint", c.observability_constraint);
+
+  n.read("estimate_extrinsics", c.estimate_extrinsics);
+  n.readInRange("extrinsic_rotation_sigma_rad", c.extrinsic_rotation_sigma_rad, 0.0, 1.0);
+  n.readInRange("extrinsic_translation_sigma_m", c.extrinsic_translation_sigma_m, 0.0, 1.0);
+
+  n.readInRange("still_window_s", c.still_window_s, 0.1, 10.0);
+  n.readInRange("still_max_acc_std_mps2", c.still_max_acc_std_mps2, 1e-4, 10.0);
+  n.readInRange("still_max_gyro_std_radps", c.still_max_gyro_std_radps, 1e-5, 1.0);
+  n.readInRange("still_max_gyro_mean_radps", c.still_max_gyro_mean_radps, 1e-4, 2.0);
+  n.readInRange("still_max_gravity_error_mps2", c.still_max_gravity_error_mps2, 1e-3, 5.0);
+  n.readInRange("init_sigma_roll_pitch_rad", c.init_sigma_roll_pitch_rad, 1e-6, 1.0);
+  n.readInRange("init_sigma_yaw_rad", c.init_sigma_yaw_rad, 1e-6, 3.2);
+  n.readInRange("init_sigma_position_m", c.init_sigma_position_m, 1e-6, 100.0);
+  n.readInRange("init_sigma_velocity_mps", c.init_sigma_velocity_mps, 1e-6, 100.0);
+  n.readInRange("init_sigma_gyro_bias_radps", c.init_sigma_gyro_bias_radps, 1e-7, 1.0);
+  n.readInRange("init_sigma_acc_bias_mps2", c.init_sigma_acc_bias_mps2, 1e-6, 10.0);
+
+  std::string fusion = toString(c.gyro_bias_fusion);
+  n.readChoice("gyro_bias_fusion", fusion, {"off", "initial", "continuous"});
+  c.gyro_bias_fusion = fusion == "off"       ? GyroBiasFusion::kOff
+                       : fusion == "initial" ? GyroBiasFusion::kInitial
+                                             : GyroBiasFusion::kContinuous;
+  n.readInRange("gyro_bias_cov_scale", c.gyro_bias_cov_scale, 1e-3, 1e6);
+
+  n.read("reset_on_divergence", c.reset_on_divergence);
+  n.readInRange("max_velocity_mps", c.max_velocity_mps, 0.1, 1000.0);
+  n.readInRange("max_position_sigma_m", c.max_position_sigma_m, 0.01, 1e6);
+  n.readInRange("max_velocity_sigma_mps", c.max_velocity_sigma_mps, 0.01, 1e3);
+  n.readInRange("max_attitude_sigma_rad", c.max_attitude_sigma_rad, 1e-3, 3.2);
+  n.readInRange("nis_window_frames", c.nis_window_frames, 1, 10000);
+  n.readInRange("nis_max_reject_ratio", c.nis_max_reject_ratio, 0.0, 1.0);
+  n.readInRange("nis_min_features", c.nis_min_features, 1, 10000);
+  if (c.triangulation_min_depth_m >= c.triangulation_max_depth_m)
+    n.fail("triangulation_min_depth_m", "must be smaller than triangulation_max_depth_m");
+  n.finish();
+  return c;
+}
+
+}  // namespace lmsckf::msckf

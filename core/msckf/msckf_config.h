@@ -1,0 +1,85 @@
+#pragma once
+// Parameters of the stereo MSCKF backend. Defaults work on EuRoC (20 Hz
+// stereo, 200 Hz ADIS16448 IMU); every key is read from launch_cfg/params/msckf.yaml.
+#include <string>
+
+#include "common/config.h"
+
+namespace lmsckf::msckf {
+
+/// How the gyro-bias corrector's estimate (GyroBiasEstimate) enters the filter.
+enum class GyroBiasFusion {
+  kOff,         ///< ignored
+  kInitial,     ///< only the initial b_g (and its covariance) at (re-)initialization
+  kContinuous,  ///< initial + a pseudo-measurement z = b_g with the corrector's covariance at every frame
+};
+
+struct MsckfConfig {
+  // --- World -------------------------------------------------------------
+  double gravity_mps2 = 9.81;  ///< g_G = [0, 0, -gravity]
+
+  // --- IMU noise: ImuCalibration's densities times these factors ----------
+  double gyro_noise_scale = 1.0;
+  double gyro_bias_noise_scale = 1.0;
+  double acc_noise_scale = 1.0;
+  double acc_bias_noise_scale = 1.0;
+  double max_imu_extrapolation_s = 0.05;  ///< frame newer than the last IMU sample by more: rejected
+
+  // --- Camera / features -------------------------------------------------
+  double pixel_noise_px = 1.0;               ///< 1-sigma of a normalized-coordinate observation, in cam0 pixels
+  int min_track_length = 3;                  ///< observations (frames) a track needs to be used
+  double triangulation_max_reproj_px = 3.0;  ///< max reprojection error of a triangulated feature
+  double triangulation_min_parallax = 0.01;  ///< max camera-centre distance / depth (stereo counts)
+  double triangulation_min_depth_m = 0.1;
+  double triangulation_max_depth_m = 60.0;
+  int triangulation_max_iterations = 10;  ///< Levenberg-Marquardt iterations
+  double chi2_confidence = 0.95;          ///< gating quantile of the chi-squared test
+
+  // --- Sliding window (S-MSCKF pruning) -----------------------------------
+  int max_clones = 20;                 ///< window size; 2 clones are pruned when exceeded
+  double prune_rotation_rad = 0.2618;  ///< clone is redundant when it rotated less than this ...
+  double prune_translation_m = 0.4;    ///< ... and moved less than this from the key clone ...
+  double prune_tracking_rate = 0.5;    ///< ... and at least this share of features was tracked
+
+  // --- Observability constraint (S-MSCKF's OC-EKF, Hesch et al. 2014) ----
+  bool observability_constraint = true;
+
+  // --- Cam0-IMU extrinsics -----------------------------------------------
+  bool estimate_extrinsics = true;  ///< false: fixed at the calibration (zero covariance)
+  double extrinsic_rotation_sigma_rad = 0.0175;
+  double extrinsic_translation_sigma_m = 0.01;
+
+  // --- Static initialization ---------------------------------------------
+  double still_window_s = 1.0;                ///< IMU span the still detector looks at
+  double still_max_acc_std_mps2 = 0.15;       ///< per-window accelerometer std (norm over axes)
+  double still_max_gyro_std_radps = 0.03;     ///< per-window gyro std (norm over axes)
+  double still_max_gyro_mean_radps = 0.2;     ///< larger mean rate = rotating, not bias
+  double still_max_gravity_error_mps2 = 0.5;  ///< | |mean acc| - g |
+  double init_sigma_roll_pitch_rad = 0.01;
+  double init_sigma_yaw_rad = 1e-3;  ///< yaw defines the world frame: nearly exact by construction
+  double init_sigma_position_m = 1e-3;
+  double init_sigma_velocity_mps = 0.05;
+  double init_sigma_gyro_bias_radps = 0.005;
+  double init_sigma_acc_bias_mps2 = 0.05;
+
+  // --- Gyro-bias corrector fusion ----------------------------------------
+  GyroBiasFusion gyro_bias_fusion = GyroBiasFusion::kInitial;
+  double gyro_bias_cov_scale = 1.0;  ///< inflates the corrector's covariance before use
+
+  // --- Health / divergence -----------------------------------------------
+  bool reset_on_divergence = true;
+  double max_velocity_mps = 20.0;
+  double max_position_sigma_m = 50.0;
+  double max_velocity_sigma_mps = 5.0;
+  double max_attitude_sigma_rad = 0.5;
+  int nis_window_frames = 10;         ///< consecutive frames ...
+  double nis_max_reject_ratio = 0.8;  ///< ... with more chi2 rejects than this share ...
+  int nis_min_features = 8;           ///< ... among at least this many candidates = divergence
+
+  static MsckfConfig fromYaml(const ConfigNode& node);
+  static MsckfConfig fromYamlFile(const std::string& file) { return fromYaml(ConfigNode::loadFile(file)); }
+};
+
+std::string toString(GyroBiasFusion mode);
+
+}  // namespace lmsckf::msckf

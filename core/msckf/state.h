@@ -1,0 +1,89 @@
+#pragma once
+// The MSCKF state (Mourikis & Roumeliotis 2007; stereo as in Sun et al. 2018).
+//
+// Nominal IMU state (JPL quaternions, see common/jpl_quaternion.h):
+//   q_I_G   JplQuaternion, C(q_I_G) = R_I_G maps world (G) vectors into the IMU frame I
+//   b_g     gyro bias (rad/s, in I)
+//   v_G_I   IMU velocity in G (m/s)
+//   b_a     accelerometer bias (m/s^2, in I)
+//   p_G_I   IMU position in G (m)
+//   q_C0_I  JplQuaternion, C(q_C0_I) = R_C0_I maps IMU vectors into cam0
+//   p_I_C0  cam0 origin in the IMU frame (m)   [S-MSCKF's t_cam0_imu]
+//
+// Error state, 21 + 6N, in this order (S-MSCKF's order):
+//   [0,3) dtheta_I  q_I_G = dq(dtheta_I) ⊗ q_hat,  R_I_G ≈ (I - [dtheta_I]x) R_hat  (local, IMU frame)
+//   [3,6) db_g  [6,9) dv_G_I  [9,12) db_a  [12,15) dp_G_I
+//   [15,18) dtheta_E  q_C0_I = dq(dtheta_E) ⊗ q_hat
+//   [18,21) dp_I_C0
+//   then per clone k (time order): [21+6k, +3) dtheta_C  q_C0_G = dq ⊗ q_hat,  [+3, +6) dp_G_C0
+// Clones are cam0 poses (q_C0_G, p_G_C0), S-MSCKF's choice: the measurement
+// model then depends on the clones only, and the extrinsics are estimated
+// through the cross-covariance that the augmentation Jacobian creates.
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+
+#include "common/jpl_quaternion.h"
+
+namespace lmsckf::msckf {
+
+inline constexpr int kImuDim = 21;
+inline constexpr int kCloneDim = 6;
+inline constexpr int kTheta = 0, kBg = 3, kVel = 6, kBa = 9, kPos = 12, kThetaExt = 15, kPosExt = 18;
+
+struct ImuState {
+  int64_t t_ns = 0;
+  JplQuaternion q_I_G;  ///< JPL: C(q_I_G) = R_I_G
+  Eigen::Vector3d b_g = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_G_I = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b_a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_G_I = Eigen::Vector3d::Zero();
+  JplQuaternion q_C0_I;  ///< JPL: C(q_C0_I) = R_C0_I
+  Eigen::Vector3d p_I_C0 = Eigen::Vector3d::Zero();
+
+  // First estimates used by the observability constraint (S-MSCKF's *_null):
+  // the propagated values, never overwritten by an update.
+  JplQuaternion q_I_G_null;
+  Eigen::Vector3d v_G_I_null = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_G_I_null = Eigen::Vector3d::Zero();
+
+  Eigen::Matrix3d R_I_G() const { return q_I_G.toRotationMatrix(); }
+  Eigen::Matrix3d R_C0_I() const { return q_C0_I.toRotationMatrix(); }
+};
+
+/// A clone of the cam0 pose at one stereo frame, keyed by the frame stamp.
+struct CamState {
+  int64_t t_ns = 0;
+  JplQuaternion q_C0_G;  ///< JPL: C(q_C0_G) = R_C0_G
+  Eigen::Vector3d p_G_C0 = Eigen::Vector3d::Zero();
+  JplQuaternion q_C0_G_null;  ///< value at cloning (first estimate), for the OC
+  Eigen::Vector3d p_G_C0_null = Eigen::Vector3d::Zero();
+
+  Eigen::Matrix3d R_C0_G() const { return q_C0_G.toRotationMatrix(); }
+};
+
+/// Nominal state + error-state covariance. Clone k of `clones` (map order =
+/// time order) owns covariance rows 21+6k .. 21+6k+5.
+struct FilterState {
+  ImuState imu;
+  std::map<int64_t, CamState> clones;
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(kImuDim, kImuDim);
+
+  int dim() const { return kImuDim + kCloneDim * static_cast<int>(clones.size()); }
+  /// Covariance index of the clone with stamp t_ns; -1 if absent.
+  int cloneIndex(int64_t t_ns) const {
+    int k = 0;
+    for (const auto& kv : clones) {
+      if (kv.first == t_ns) return kImuDim + kCloneDim * k;
+      ++k;
+    }
+    return -1;
+  }
+};
+
+/// Gravity in G (z up): g_G = [0, 0, -g].
+inline Eigen::Vector3d gravityVector(double g_mps2) {
+  return Eigen::Vector3d(0.0, 0.0, -g_mps2);
+}
+
+}  // namespace lmsckf::msckf

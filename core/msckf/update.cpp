@@ -1,0 +1,166 @@
+#include "msckf/update.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+
+#include "common/math.h"
+
+namespace lmsckf::msckf {
+
+bool observationJacobian(const CamState& c, const Eigen::Isometry3d& T_C1_C0, const Eigen::Vector3d& p_G,
+                         const StereoObservation& z, bool oc, const Eigen::Vector3d& g_G, Eigen::MatrixXd& H_x,
+                         Eigen::MatrixXd& H_f, Eigen::VectorXd& r) {
+  const int m = z.rows();
+  const Eigen::Matrix3d R_C0_G = c.R_C0_G();
+  const Eigen::Matrix3d R_C1_C0 = T_C1_C0.linear();
+  const Eigen::Vector3d p_C0 = R_C0_G * (p_G - c.p_G_C0);
+  const Eigen::Vector3d p_C1 = R_C1_C0 * p_C0 + T_C1_C0.translation();
+  if (p_C0.z() <= 1e-6 || (z.has_cam1 && p_C1.z() <= 1e-6)) return false;
+
+  auto dproj = [](const Eigen::Vector3d& p) {
+    Eigen::Matrix<double, 2, 3> J;
+    J << 1.0 / p.z(), 0.0, -p.x() / (p.z() * p.z()), 0.0, 1.0 / p.z(), -p.y() / (p.z() * p.z());
+    return J;
+  };
+  // R_C0_G = (I - [dth]x) R_hat: d p_C0 = [p_C0]x dth - R_C0_G dp_C0 + R_C0_G dp_G; p_C1 = R_C1_C0 p_C0 + t.
+  Eigen::Matrix<double, 3, 6> dpc0_dx;
+  dpc0_dx << skew(p_C0), -R_C0_G;
+  H_x.resize(m, 6);
+  H_f.resize(m, 3);
+  r.resize(m);
+  const Eigen::Matrix<double, 2, 3> J0 = dproj(p_C0);
+  H_x.topRows<2>() = J0 * dpc0_dx;
+  H_f.topRows<2>() = J0 * R_C0_G;
+  r.head<2>() = z.xy0 - p_C0.head<2>() / p_C0.z();
+  if (z.has_cam1) {
+    const Eigen::Matrix<double, 2, 3> J1 = dproj(p_C1) * R_C1_C0;
+    H_x.bottomRows<2>() = J1 * dpc0_dx;
+    H_f.bottomRows<2>() = J1 * R_C0_G;
+    r.tail<2>() = z.xy1 - p_C1.head<2>() / p_C1.z();
+  }
+  if (oc) {
+    // S-MSCKF / Hesch 2014: remove from H_x its component along the clone's
+    // yaw direction u = [R_C0_G g; [p_f - p_C0]x g] (at first estimates), and
+    // make H_f = -H_x,p so that the translation direction stays in the null space.
+    Eigen::Matrix<double, 6, 1> u;
+    u.head<3>() = c.q_C0_G_null.toRotationMatrix() * g_G;
+    u.tail<3>() = skew(p_G - c.p_G_C0_null) * g_G;
+    const Eigen::MatrixXd A = H_x;
+    H_x = A - (A * u) * (u.transpose() / u.squaredNorm());
+    H_f = -H_x.rightCols<3>();
+  }
+  return true;
+}
+
+bool featureJacobian(const Feature& f, const FilterState& x, const std::vector<int64_t>& clone_ids,
+                     const Eigen::Isometry3d& T_C1_C0, bool oc, const Eigen::Vector3d& g_G, FeatureJacobian& out) {
+  int rows = 0;
+  for (const int64_t id : clone_ids) rows += f.observations.at(id).rows();
+  if (rows <= 3) return false;
+  const int cols = kCloneDim * static_cast<int>(clone_ids.size());
+  Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(rows, cols), H_f(rows, 3);
+  Eigen::VectorXd r(rows);
+  Eigen::MatrixXd hx, hf;
+  Eigen::VectorXd ri;
+  int row = 0;
+  for (size_t k = 0; k < clone_ids.size(); ++k) {
+    const StereoObservation& z = f.observations.at(clone_ids[k]);
+    if (!observationJacobian(x.clones.at(clone_ids[k]), T_C1_C0, f.p_G, z, oc, g_G, hx, hf, ri)) return false;
+    H_x.block(row, kCloneDim * static_cast<int>(k), hx.rows(), kCloneDim) = hx;
+    H_f.middleRows(row, hf.rows()) = hf;
+    r.segment(row, ri.size()) = ri;
+    row += static_cast<int>(ri.size());
+  }
+  // Left null space of H_f: the last rows - 3 rows of Q^T (Mourikis eq. 23).
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(H_f);
+  H_x.applyOnTheLeft(qr.householderQ().adjoint());
+  r.applyOnTheLeft(qr.householderQ().adjoint());
+  out.feature_id = f.id;
+  out.clone_ids = clone_ids;
+  out.H = H_x.bottomRows(rows - 3);
+  out.r = r.tail(rows - 3);
+  return true;
+}
+
+double mahalanobis(const FeatureJacobian& fj, const FilterState& x, double sigma2) {
+  const int k = static_cast<int>(fj.clone_ids.size());
+  std::vector<int> idx(static_cast<size_t>(k));
+  for (int i = 0; i < k; ++i) idx[static_cast<size_t>(i)] = x.cloneIndex(fj.clone_ids[static_cast<size_t>(i)]);
+  Eigen::MatrixXd P_sub(kCloneDim * k, kCloneDim * k);
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j)
+      P_sub.block<kCloneDim, kCloneDim>(kCloneDim * i, kCloneDim * j) =
+          x.P.block<kCloneDim, kCloneDim>(idx[static_cast<size_t>(i)], idx[static_cast<size_t>(j)]);
+  Eigen::MatrixXd S = fj.H * P_sub * fj.H.transpose();
+  S.diagonal().array() += sigma2;
+  return fj.r.dot(S.ldlt().solve(fj.r));
+}
+
+void applyCorrection(FilterState& x, const Eigen::VectorXd& dx) {
+  ImuState& s = x.imu;
+  s.q_I_G = JplQuaternion::fromSmallAngle(dx.segment<3>(kTheta)) * s.q_I_G;
+  s.b_g += dx.segment<3>(kBg);
+  s.v_G_I += dx.segment<3>(kVel);
+  s.b_a += dx.segment<3>(kBa);
+  s.p_G_I += dx.segment<3>(kPos);
+  s.q_C0_I = JplQuaternion::fromSmallAngle(dx.segment<3>(kThetaExt)) * s.q_C0_I;
+  s.p_I_C0 += dx.segment<3>(kPosExt);
+  int k = 0;
+  for (auto& kv : x.clones) {
+    const int i = kImuDim + kCloneDim * k++;
+    kv.second.q_C0_G = JplQuaternion::fromSmallAngle(dx.segment<3>(i)) * kv.second.q_C0_G;
+    kv.second.p_G_C0 += dx.segment<3>(i + 3);
+  }
+}
+
+Eigen::VectorXd visualUpdate(FilterState& x, const std::vector<FeatureJacobian>& features, double sigma2) {
+  const int n = x.dim();
+  const int nc = n - kImuDim;
+  int rows = 0;
+  for (const auto& f : features) rows += static_cast<int>(f.r.size());
+  if (rows == 0 || nc == 0) return Eigen::VectorXd::Zero(n);
+
+  // Stack on the clone columns only: the stereo model does not involve the IMU block.
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(rows, nc);
+  Eigen::VectorXd r(rows);
+  int row = 0;
+  for (const auto& f : features) {
+    const int m = static_cast<int>(f.r.size());
+    for (size_t k = 0; k < f.clone_ids.size(); ++k) {
+      const int col = x.cloneIndex(f.clone_ids[k]) - kImuDim;
+      H.block(row, col, m, kCloneDim) = f.H.middleCols(kCloneDim * static_cast<int>(k), kCloneDim);
+    }
+    r.segment(row, m) = f.r;
+    row += m;
+  }
+  // QR compression (Mourikis eq. 26-28): H = Q1 T_H, r_n = Q1^T r; noise stays sigma2 I.
+  if (rows > nc) {
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(H);
+    r.applyOnTheLeft(qr.householderQ().adjoint());
+    H = qr.matrixQR().topRows(nc).triangularView<Eigen::Upper>();
+    r.conservativeResize(nc);
+    rows = nc;
+  }
+  // K = P H^T S^-1 with H = [0 H_c]: P H^T = P_{:,c} H^T.
+  const Eigen::MatrixXd HP = H * x.P.bottomRows(nc);  // rows x n
+  Eigen::MatrixXd S = HP.rightCols(nc) * H.transpose();
+  S.diagonal().array() += sigma2;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  const Eigen::VectorXd dx = HP.transpose() * ldlt.solve(r);
+  x.P.noalias() -= HP.transpose() * ldlt.solve(HP);  // P - K S K^T = P - (HP)^T S^-1 (HP)
+  symmetrize(x.P);
+  applyCorrection(x, dx);
+  return dx;
+}
+
+void linearUpdate(FilterState& x, const Eigen::MatrixXd& H, const Eigen::VectorXd& r, const Eigen::MatrixXd& R) {
+  const Eigen::MatrixXd HP = H * x.P;
+  Eigen::MatrixXd S = HP * H.transpose() + R;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  const Eigen::VectorXd dx = HP.transpose() * ldlt.solve(r);
+  x.P.noalias() -= HP.transpose() * ldlt.solve(HP);
+  symmetrize(x.P);
+  applyCorrection(x, dx);
+}
+
+}  // namespace lmsckf::msckf

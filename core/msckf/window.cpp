@@ -1,0 +1,127 @@
+#include "msckf/window.h"
+
+#include <algorithm>
+
+#include "msckf/augmentation.h"
+#include "msckf/update.h"
+
+namespace lmsckf::msckf {
+
+void UpdateStats::add(const UpdateStats& o) {
+  candidates += o.candidates;
+  used += o.used;
+  chi2_rejected += o.chi2_rejected;
+  triangulation_failed += o.triangulation_failed;
+  rows += o.rows;
+  max_nis_per_dof = std::max(max_nis_per_dof, o.max_nis_per_dof);
+}
+
+namespace {
+
+// Triangulates (if needed), builds the projected Jacobian on `clone_ids` and
+// gates it. Returns true and appends to `out` when the feature passes.
+bool gateFeature(Feature& f, const FilterState& x, const std::vector<int64_t>& clone_ids, const UpdateContext& ctx,
+                 std::vector<FeatureJacobian>& out, UpdateStats& stats) {
+  if (!f.initialized) {
+    const std::vector<View> views = collectViews(f, x.clones, ctx.T_C1_C0);
+    Eigen::Vector3d p_G;
+    if (triangulate(views, ctx.triangulation, p_G) != TriangulationResult::kOk) {
+      ++stats.triangulation_failed;
+      return false;
+    }
+    f.p_G = p_G;
+    f.initialized = true;
+  }
+  FeatureJacobian fj;
+  if (!featureJacobian(f, x, clone_ids, ctx.T_C1_C0, ctx.config->observability_constraint, ctx.g_G, fj)) {
+    ++stats.triangulation_failed;
+    return false;
+  }
+  ++stats.candidates;
+  const int dof = static_cast<int>(fj.r.size());
+  const double gamma = mahalanobis(fj, x, ctx.sigma2);
+  if (!(gamma < (*ctx.chi2)(dof))) {
+    ++stats.chi2_rejected;
+    return false;
+  }
+  stats.max_nis_per_dof = std::max(stats.max_nis_per_dof, gamma / dof);
+  stats.rows += dof;
+  ++stats.used;
+  out.push_back(std::move(fj));
+  return true;
+}
+
+}  // namespace
+
+UpdateStats updateWithLostFeatures(FilterState& x, FeatureMap& features, const std::vector<uint64_t>& current_ids,
+                                   const UpdateContext& ctx) {
+  UpdateStats stats;
+  std::vector<FeatureJacobian> jacobians;
+  std::vector<uint64_t> finished;
+  for (auto& [id, f] : features) {
+    if (std::binary_search(current_ids.begin(), current_ids.end(), id)) continue;
+    finished.push_back(id);
+    // Only observations in clones still in the window count.
+    std::vector<int64_t> clone_ids;
+    for (const auto& kv : f.observations)
+      if (x.clones.count(kv.first)) clone_ids.push_back(kv.first);
+    if (static_cast<int>(clone_ids.size()) < ctx.config->min_track_length) continue;
+    gateFeature(f, x, clone_ids, ctx, jacobians, stats);
+  }
+  if (!jacobians.empty()) visualUpdate(x, jacobians, ctx.sigma2);
+  for (const uint64_t id : finished) features.erase(id);
+  return stats;
+}
+
+std::vector<int64_t> findRedundantClones(const FilterState& x, double tracking_rate, const MsckfConfig& config) {
+  std::vector<int64_t> ids;
+  if (x.clones.size() < 5) return ids;
+  // Key clone: the 4th newest; candidates: the 3rd and 2nd newest (S-MSCKF).
+  auto key = x.clones.end();
+  for (int i = 0; i < 4; ++i) --key;
+  auto cand = std::next(key);
+  auto first = x.clones.begin();
+  const Eigen::Matrix3d R_key = key->second.R_C0_G();
+  const Eigen::Vector3d p_key = key->second.p_G_C0;
+  for (int i = 0; i < 2; ++i) {
+    const double angle = Eigen::AngleAxisd(cand->second.R_C0_G() * R_key.transpose()).angle();
+    const double dist = (cand->second.p_G_C0 - p_key).norm();
+    if (angle < config.prune_rotation_rad && dist < config.prune_translation_m &&
+        tracking_rate > config.prune_tracking_rate) {
+      ids.push_back(cand->first);
+      ++cand;
+    } else {
+      ids.push_back(first->first);
+      ++first;
+    }
+  }
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+UpdateStats pruneWindow(FilterState& x, FeatureMap& features, double tracking_rate, const UpdateContext& ctx) {
+  UpdateStats stats;
+  if (static_cast<int>(x.clones.size()) <= ctx.config->max_clones) return stats;
+  const std::vector<int64_t> remove = findRedundantClones(x, tracking_rate, *ctx.config);
+  std::vector<FeatureJacobian> jacobians;
+  for (auto& [id, f] : features) {
+    std::vector<int64_t> involved;
+    for (const int64_t t : remove)
+      if (f.observations.count(t)) involved.push_back(t);
+    if (involved.size() < 2) continue;  // one view of a feature says nothing on its own
+    gateFeature(f, x, involved, ctx, jacobians, stats);
+  }
+  if (!jacobians.empty()) visualUpdate(x, jacobians, ctx.sigma2);
+  for (auto& kv : features)
+    for (const int64_t t : remove) kv.second.observations.erase(t);
+  for (auto it = features.begin(); it != features.end();) {
+    if (it->second.observations.empty())
+      it = features.erase(it);
+    else
+      ++it;
+  }
+  for (const int64_t t : remove) removeClone(x, t);
+  return stats;
+}
+
+}  // namespace lmsckf::msckf
