@@ -1,0 +1,1 @@
+lmsckf_core_library(NAME pipeline DEPS lmsckf_common lmsckf_dataset lmsckf_enhance lmsckf_track lmsckf_bias lmsckf_msckf)
