@@ -1,1 +1,1 @@
-lmsckf_core_library(NAME enhance DEPS lmsckf_common opencv_core opencv_imgproc)
+lmsckf_core_library(NAME enhance DEPS lmsckf_common opencv_core opencv_imgproc opencv_features2d)

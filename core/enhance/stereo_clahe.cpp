@@ -70,8 +70,8 @@ void StereoClahe::apply(const cv::Mat* in, cv::Mat* out, int n) {
     }
   }
 
-  // Bilinear interpolation between the four nearest tile curves, in 8.8
-  // fixed point (OpenCV uses float; the results differ by at most one grey
+  // Bilinear interpolation between the four nearest tile curves, with
+  // 11-bit fixed-point weights (OpenCV uses float; the results differ by at most one grey
   // level on a few pixels, see tests). Columns are walked segment by segment
   // (tile centre to tile centre) so the four curves are fixed in the inner loop.
   const float inv_tw = 1.0f / static_cast<float>(tile_w), inv_th = 1.0f / static_cast<float>(tile_h);
@@ -84,7 +84,7 @@ void StereoClahe::apply(const cv::Mat* in, cv::Mat* out, int n) {
     const float txf = static_cast<float>(x) * inv_tw - 0.5f;
     int tx1 = cvFloor(txf);
     const float xa = txf - static_cast<float>(tx1);
-    xa_q_[x] = static_cast<int>(std::lround(xa * 256.0f));
+    xa_q_[x] = static_cast<int>(std::lround(xa * 2048.0f));
     int tx2 = tx1 + 1;
     if (tx1 != prev_tx1) {
       seg_x_.push_back(x);
@@ -101,7 +101,7 @@ void StereoClahe::apply(const cv::Mat* in, cv::Mat* out, int n) {
       const float tyf = static_cast<float>(y) * inv_th - 0.5f;
       int ty1 = cvFloor(tyf);
       int ty2 = ty1 + 1;
-      const int ya = static_cast<int>(std::lround((tyf - static_cast<float>(ty1)) * 256.0f)), ya1 = 256 - ya;
+      const int ya = static_cast<int>(std::lround((tyf - static_cast<float>(ty1)) * 2048.0f)), ya1 = 2048 - ya;
       ty1 = std::max(ty1, 0);
       ty2 = std::min(ty2, ty_n - 1);
       const uint8_t* l1 = lut_.data() + static_cast<size_t>(ty1) * tx_n * 256;
@@ -117,8 +117,8 @@ void StereoClahe::apply(const cv::Mat* in, cv::Mat* out, int n) {
           const int v = src[x];
           const int left = a1[v] * ya1 + a2[v] * ya;  // 0 .. 255*256
           const int right = b1[v] * ya1 + b2[v] * ya;
-          const int res = left * 256 + (right - left) * xa_q_[x];  // 0 .. 255*65536
-          dst[x] = static_cast<uint8_t>((res + 32768) >> 16);
+          const int res = left * 2048 + (right - left) * xa_q_[x];  // 0 .. 255*2^22 < 2^31
+          dst[x] = static_cast<uint8_t>((res + (1 << 21)) >> 22);
         }
       }
     }
