@@ -69,7 +69,9 @@ Pose figure8(double t) {
 
 }  // namespace
 
-std::vector<std::string> builtinTrajectoryNames() { return {"demo", "circle", "figure8"}; }
+std::vector<std::string> builtinTrajectoryNames() {
+  return {"demo", "circle", "figure8"};
+}
 
 std::vector<GroundTruthSample> builtinTrajectory(const std::string& name, double duration_s, int64_t t0_ns) {
   Pose (*fn)(double) = nullptr;

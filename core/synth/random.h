@@ -28,7 +28,9 @@ inline uint64_t deriveSeed(uint64_t seed, uint64_t a, uint64_t b = 0) {
 }
 
 /// Uniform in [0, 1) from 53 random bits.
-inline double toUnit(uint64_t x) { return static_cast<double>(x >> 11) * (1.0 / 9007199254740992.0); }
+inline double toUnit(uint64_t x) {
+  return static_cast<double>(x >> 11) * (1.0 / 9007199254740992.0);
+}
 
 /// Gaussian source over any 64-bit engine (Box-Muller, both outputs used).
 template <typename Engine>
@@ -57,7 +59,42 @@ class Gaussian {
 };
 
 /// Uniform in [lo, hi) from a std::mt19937_64 (portable, unlike uniform_real_distribution).
-inline double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * toUnit(rng()); }
+inline double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * toUnit(rng());
+}
+
+/// Fast standard normals for per-pixel noise: inverse CDF from a 4096-entry
+/// table with linear interpolation (16 random bits per sample, tails cut at
+/// about 3.7 sigma), four samples per 64-bit draw. Exact enough for sensor
+/// noise, about 10x cheaper than Box-Muller.
+class FastNormalTable {
+ public:
+  static const FastNormalTable& instance() {
+    static const FastNormalTable t;
+    return t;
+  }
+  /// 16 uniform bits -> N(0, 1) sample.
+  float operator()(uint32_t bits16) const {
+    const uint32_t i = bits16 >> 4;  // 12-bit index
+    const float f = static_cast<float>(bits16 & 15u) * (1.0f / 16.0f);
+    return table_[i] + f * (table_[i + 1] - table_[i]);
+  }
+
+ private:
+  FastNormalTable() {
+    // Quantiles at (i + 0.5) / 4097 by bisection on erfc (once per process).
+    for (int i = 0; i <= 4096; ++i) {
+      const double p = (i + 0.5) / 4097.0;
+      double lo = -9.0, hi = 9.0;
+      for (int it = 0; it < 80; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+      }
+      table_[i] = static_cast<float>(0.5 * (lo + hi));
+    }
+  }
+  float table_[4097];
+};
 
 /// xoshiro256** (Blackman & Vigna), fast generator for per-pixel noise.
 class Xoshiro256 {

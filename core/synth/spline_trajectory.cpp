@@ -45,8 +45,8 @@ Eigen::Matrix3d slerpR(const Eigen::Matrix3d& Ra, const Eigen::Matrix3d& Rb, dou
 
 }  // namespace
 
-SplineTrajectory SplineTrajectory::fit(const std::vector<GroundTruthSample>& samples, double knot_dt_s,
-                                       int64_t t0_ns, const std::string& source) {
+SplineTrajectory SplineTrajectory::fit(const std::vector<GroundTruthSample>& samples, double knot_dt_s, int64_t t0_ns,
+                                       const std::string& source) {
   if (!(knot_dt_s > 1e-4)) throw InputError(source, "spline knot spacing must be positive");
   const size_t n = samples.size();
   if (n < 2) throw InputError(source, "trajectory has fewer than 2 poses");

@@ -20,9 +20,9 @@ struct TrajectoryState {
   double t_s = 0.0;
   Eigen::Vector3d p_W_B = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R_W_B = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d v_W_B = Eigen::Vector3d::Zero();      ///< m/s, in W
-  Eigen::Vector3d a_W_B = Eigen::Vector3d::Zero();      ///< m/s^2, in W (no gravity)
-  Eigen::Vector3d w_B_radps = Eigen::Vector3d::Zero();  ///< angular velocity of B, in B
+  Eigen::Vector3d v_W_B = Eigen::Vector3d::Zero();        ///< m/s, in W
+  Eigen::Vector3d a_W_B = Eigen::Vector3d::Zero();        ///< m/s^2, in W (no gravity)
+  Eigen::Vector3d w_B_radps = Eigen::Vector3d::Zero();    ///< angular velocity of B, in B
   Eigen::Vector3d dw_B_radps2 = Eigen::Vector3d::Zero();  ///< its time derivative, in B
   Eigen::Isometry3d T_W_B() const {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

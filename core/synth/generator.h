@@ -1,0 +1,97 @@
+#pragma once
+// The synthetic world (trajectory, IMU, scene, light, cameras) and the writer
+// of a EuRoC ASL folder:
+//   mav0/cam0|cam1/{data.csv, data/<ns>.png, sensor.yaml}   752x480 mono8, 20 Hz
+//   mav0/imu0/{data.csv, sensor.yaml}                        200 Hz
+//   mav0/state_groundtruth_estimate0/data.csv                200 Hz, 17 columns, true biases
+//   mav0/body.yaml, mav0/light_profile.csv                   per frame: stamp, factor, mean grey
+// Camera stamps coincide with every 10th IMU stamp, like EuRoC. A camera
+// stamp is the middle of its exposure.
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/types.h"
+#include "dataset/calibration.h"
+#include "synth/imu_synth.h"
+#include "synth/light_profile.h"
+#include "synth/renderer.h"
+#include "synth/scene.h"
+#include "synth/spline_trajectory.h"
+#include "synth/synth_config.h"
+#include "synth/texture.h"
+
+namespace lmsckf::synth {
+
+class SyntheticWorld {
+ public:
+  /// Loads calibration, trajectory and textures, builds scene and light.
+  /// Throws InputError (unreadable trajectory, window outside it, bad calibration).
+  explicit SyntheticWorld(const SynthConfig& cfg);
+
+  const SynthConfig& config() const { return cfg_; }
+  const StereoCalibration& calibration() const { return calib_; }
+  const SplineTrajectory& trajectory() const { return traj_; }
+  const Scene& scene() const { return scene_; }
+  Scene& mutableScene() { return scene_; }  ///< e.g. addMarker() in tests
+  const LightProfile& light() const { return light_; }
+  const TextureBank& textures() const { return textures_; }
+
+  const std::vector<int64_t>& imuStamps() const { return imu_stamps_; }
+  const std::vector<int64_t>& frameStamps() const { return frame_stamps_; }
+  /// Trajectory time of a stamp (0 at the first output stamp).
+  double toSeconds(int64_t t_ns) const { return static_cast<double>(t_ns - traj_.t0Ns()) * 1e-9; }
+  /// Noisy IMU samples with the true biases (computed once, deterministic per seed).
+  const std::vector<SynthImuSample>& imuSamples() const;
+
+  /// Pose of camera `cam` (0/1) in the world at trajectory time t_s: T_W_C = T_W_B * T_B_C.
+  Eigen::Isometry3d T_W_C(int cam, double t_s) const;
+  /// Illumination factor and exposure (ms) of frame k.
+  double illumination(size_t k) const { return light_.factor(toSeconds(frame_stamps_.at(k))); }
+  double exposureMs(size_t k) const;
+  /// Frame k of the sequence, sensor noise applied (deterministic per seed and k).
+  StereoImages renderStereo(size_t k) const;
+  /// Noise-free radiance image (DN units at unit gain) of camera `cam` at t_ns
+  /// and illumination factor `factor`, without blur.
+  cv::Mat renderSignal(int cam, int64_t t_ns, double factor) const;
+  /// World point seen by pixel uv of camera `cam` at t_ns (nullopt: no hit).
+  std::optional<Eigen::Vector3d> landmarkAt(int cam, const Eigen::Vector2d& uv_px, int64_t t_ns) const;
+  /// Multiplier from scene radiance to DN (chosen so normal light gives target_mean_dn).
+  float radianceScale() const { return radiance_scale_; }
+
+ private:
+  void renderCamera(int cam, size_t k, cv::Mat& signal) const;
+  SynthConfig cfg_;
+  StereoCalibration calib_;
+  SplineTrajectory traj_;
+  TextureBank textures_;
+  Scene scene_;
+  LightProfile light_;
+  CameraRays rays_[2];
+  std::vector<int64_t> imu_stamps_, frame_stamps_;
+  mutable std::vector<SynthImuSample> imu_;
+  float radiance_scale_ = 1.0f;
+};
+
+struct GenerateSummary {
+  std::string mav0_dir;
+  size_t frames = 0, imu_samples = 0;
+  double duration_s = 0.0;
+  double wall_s = 0.0;
+  double min_clearance_m = 0.0;
+  bool procedural_textures = false;
+  size_t textures = 0;
+  std::vector<DarkEpisode> episodes;
+};
+
+/// Progress: (frames done, frames total).
+using ProgressFn = std::function<void(size_t, size_t)>;
+
+/// Writes the whole sequence to `out_dir`/mav0. Throws InputError when
+/// out_dir exists and is not empty (unless cfg.force), and for bad input.
+GenerateSummary generate(const SynthConfig& cfg, const std::string& out_dir, const ProgressFn& progress = {});
+
+}  // namespace lmsckf::synth

@@ -1,0 +1,43 @@
+#pragma once
+// Global illumination over time: bright, with dark episodes (smooth ramp
+// down, plateau, ramp up) whose share of time and depth follow a difficulty
+// preset, like EuRoC's easy / medium / difficult levels.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lmsckf::synth {
+
+struct LightPreset {
+  double base = 1.0;                         ///< factor outside the episodes
+  double dark_share = 0.0;                   ///< fraction of the time inside episodes (ramps included)
+  double level_min = 0.1, level_max = 0.15;  ///< plateau factor range
+  double plateau_min_s = 2.0, plateau_max_s = 4.0;
+  double ramp_s = 0.8;                                              ///< duration of each ramp
+  static LightPreset forDifficulty(const std::string& difficulty);  ///< none|easy|medium|difficult
+};
+
+struct DarkEpisode {
+  double start_s = 0.0;  ///< ramp-down begins
+  double ramp_s = 0.0;
+  double plateau_s = 0.0;
+  double level = 1.0;  ///< factor on the plateau
+  double end() const { return start_s + 2.0 * ramp_s + plateau_s; }
+};
+
+class LightProfile {
+ public:
+  LightProfile() = default;
+  /// Episodes over [0, duration_s], none before `bright_lead_s` (initialization).
+  LightProfile(const LightPreset& preset, double duration_s, double bright_lead_s, uint64_t seed);
+  /// Illumination factor at t_s (1 = normal light).
+  double factor(double t_s) const;
+  const std::vector<DarkEpisode>& episodes() const { return episodes_; }
+  double base() const { return base_; }
+
+ private:
+  double base_ = 1.0;
+  std::vector<DarkEpisode> episodes_;
+};
+
+}  // namespace lmsckf::synth

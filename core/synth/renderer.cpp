@@ -1,0 +1,100 @@
+#include "synth/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "synth/random.h"
+
+namespace lmsckf::synth {
+
+CameraRays CameraRays::build(const CameraModel& cam, double vignetting_power) {
+  CameraRays r;
+  r.width = cam.width();
+  r.height = cam.height();
+  const size_t n = static_cast<size_t>(r.width) * static_cast<size_t>(r.height);
+  r.bearing_C.resize(n);
+  r.spread_rad.resize(n);
+  r.vignette.resize(n);
+  for (int v = 0; v < r.height; ++v) {
+    for (int u = 0; u < r.width; ++u) {
+      const Eigen::Vector3d b = cam.unproject(Eigen::Vector2d(u, v)).normalized();
+      // Footprint: angle to the neighbouring pixel centres (both directions).
+      const Eigen::Vector3d bu = cam.unproject(Eigen::Vector2d(u + 1, v)).normalized();
+      const Eigen::Vector3d bv = cam.unproject(Eigen::Vector2d(u, v + 1)).normalized();
+      const double spread =
+          std::max(std::acos(std::clamp(b.dot(bu), -1.0, 1.0)), std::acos(std::clamp(b.dot(bv), -1.0, 1.0)));
+      const size_t i = static_cast<size_t>(v) * r.width + u;
+      r.bearing_C[i] = b.cast<float>();
+      r.spread_rad[i] = static_cast<float>(spread);
+      r.vignette[i] = static_cast<float>(std::pow(std::max(b.z(), 0.0), vignetting_power));
+    }
+  }
+  return r;
+}
+
+float Renderer::shade(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W, double spread_rad) const {
+  SceneHit hit;
+  if (!scene_->intersect(o_W, d_W, hit)) return 0.0f;
+  const double cosang = std::abs(hit.n_W.dot(d_W));
+  const double irr = scene_->irradiance(hit.p_W, hit.n_W);
+  if (!hit.material) return static_cast<float>(hit.marker_reflectance * irr);
+  const SurfaceMaterial& m = *hit.material;
+  const MipTexture& tex = (*textures_)[static_cast<size_t>(m.texture) % textures_->size()];
+  // Footprint on the surface: distance x angular size, stretched at grazing
+  // incidence (sqrt: a compromise between the two axes of the anisotropic
+  // footprint, so floors neither alias nor blur away).
+  const double foot_m = hit.t * spread_rad / std::sqrt(std::max(cosang, 0.02));
+  const double foot_texels = foot_m / m.scale_m * MipTexture::kSize;
+  const float refl =
+      m.bias + m.gain * tex.sample(hit.s_m / m.scale_m + m.offset_u, hit.t_m / m.scale_m + m.offset_v, foot_texels);
+  return static_cast<float>(refl * irr);
+}
+
+void Renderer::render(const CameraRays& rays, const Eigen::Isometry3d& T_W_C, float scale, cv::Mat& out, int row_begin,
+                      int row_end, bool accumulate, float weight) const {
+  if (out.rows != rays.height || out.cols != rays.width || out.type() != CV_32F) {
+    out.create(rays.height, rays.width, CV_32F);
+    accumulate = false;
+  }
+  const Eigen::Matrix3d R = T_W_C.linear();
+  const Eigen::Vector3d o = T_W_C.translation();
+  for (int v = row_begin; v < row_end; ++v) {
+    float* row = out.ptr<float>(v);
+    for (int u = 0; u < rays.width; ++u) {
+      const size_t i = static_cast<size_t>(v) * rays.width + u;
+      const Eigen::Vector3d d = R * rays.bearing_C[i].cast<double>();
+      const float val = scale * rays.vignette[i] * shade(o, d, rays.spread_rad[i]);
+      row[u] = accumulate ? row[u] + weight * val : weight * val;
+    }
+  }
+}
+
+cv::Mat applySensor(const cv::Mat& signal_dn, const SensorConfig& cfg, uint64_t seed) {
+  cv::Mat out(signal_dn.rows, signal_dn.cols, CV_8UC1);
+  Xoshiro256 eng(seed);
+  const FastNormalTable& normal = FastNormalTable::instance();
+  uint64_t bits = 0;
+  int left = 0;
+  auto gauss = [&]() {
+    if (left == 0) bits = eng(), left = 4;
+    --left;
+    const uint32_t b = static_cast<uint32_t>(bits & 0xFFFFu);
+    bits >>= 16;
+    return static_cast<double>(normal(b));
+  };
+  const double e_per_dn = cfg.full_well_e / 255.0;
+  const double dn_per_e = cfg.gain / e_per_dn;
+  for (int v = 0; v < signal_dn.rows; ++v) {
+    const float* in = signal_dn.ptr<float>(v);
+    uint8_t* o = out.ptr<uint8_t>(v);
+    for (int u = 0; u < signal_dn.cols; ++u) {
+      double e = std::max(0.0, static_cast<double>(in[u])) * e_per_dn;
+      if (cfg.noise) e += std::sqrt(e) * gauss() + cfg.read_noise_e * gauss();
+      const double dn = e * dn_per_e + cfg.black_level_dn;
+      o[u] = static_cast<uint8_t>(std::clamp(std::lround(dn), 0L, 255L));
+    }
+  }
+  return out;
+}
+
+}  // namespace lmsckf::synth

@@ -1,0 +1,93 @@
+#pragma once
+// The synthetic world: a closed room (axis-aligned box seen from inside)
+// enclosing the trajectory, textured boxes standing in it (crates, cabinets,
+// pillars, posters on the walls) that keep a clearance from the trajectory,
+// point lights under the ceiling, and optional marker spheres (tests).
+// Ray casting is exact (slab tests); there are no shadows.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace lmsckf::synth {
+
+struct SurfaceMaterial {
+  int texture = 0;       ///< index into the TextureBank
+  double scale_m = 2.0;  ///< metres covered by one texture width
+  double offset_u = 0.0, offset_v = 0.0;
+  float gain = 1.0f;  ///< reflectance = bias + gain * texture
+  float bias = 0.0f;
+};
+
+struct SceneBox {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half = Eigen::Vector3d::Ones();  ///< half extents (local axes)
+  double yaw = 0.0;                                ///< rotation about world z
+  SurfaceMaterial faces[6];                        ///< -x, +x, -y, +y, -z, +z (local)
+  /// Distance from a world point to the box (0 inside).
+  double distance(const Eigen::Vector3d& p_W) const;
+  /// Caches cos/sin(yaw) and the bounding radius; call after changing the box.
+  void finalize();
+  double cos_yaw = 1.0, sin_yaw = 0.0, radius = 1.0;
+};
+
+struct MarkerSphere {
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  double radius_m = 0.05;
+  float reflectance = 1.0f;
+};
+
+struct PointLight {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  double intensity = 1.0;
+  double falloff_m = 2.5;  ///< irradiance ~ 1 / (1 + (d / falloff)^2)
+};
+
+struct SceneHit {
+  double t = 0.0;  ///< ray parameter (metres for a unit direction)
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();
+  const SurfaceMaterial* material = nullptr;  ///< nullptr for a marker
+  double s_m = 0.0, t_m = 0.0;                ///< in-surface coordinates (metres)
+  float marker_reflectance = 0.0f;
+};
+
+struct SceneConfig {
+  double wall_margin_m = 1.5;     ///< trajectory bounding box -> walls
+  double floor_margin_m = 0.8;    ///< below the lowest trajectory point
+  double ceiling_margin_m = 1.2;  ///< above the highest
+  double min_room_size_m = 6.0;   ///< horizontal, each axis
+  int objects = 16;               ///< boxes to place (crates, cabinets, pillars)
+  int posters = 8;                ///< thin textured panels on the walls
+  double clearance_m = 0.6;       ///< minimum distance of any object to the trajectory
+  double ambient = 0.35;          ///< irradiance without point lights
+  double light_spacing_m = 3.0;   ///< ceiling light grid
+};
+
+class Scene {
+ public:
+  /// Builds a room around the sampled path (world positions of the body).
+  static Scene build(const std::vector<Eigen::Vector3d>& path_W, const SceneConfig& cfg, int texture_count,
+                     uint64_t seed);
+
+  /// Nearest hit along o + t d (d unit), t > 1e-6. False if nothing is hit.
+  bool intersect(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W, SceneHit& hit) const;
+  /// Irradiance (relative units) arriving at a surface point with normal n.
+  double irradiance(const Eigen::Vector3d& p_W, const Eigen::Vector3d& n_W) const;
+
+  void addMarker(const MarkerSphere& m) { markers_.push_back(m); }
+  void clearMarkers() { markers_.clear(); }
+  const SceneBox& room() const { return room_; }
+  const std::vector<SceneBox>& objects() const { return objects_; }
+  const std::vector<PointLight>& lights() const { return lights_; }
+  /// Smallest distance between the path used to build the scene and any object.
+  double minClearance(const std::vector<Eigen::Vector3d>& path_W) const;
+
+ private:
+  SceneBox room_;
+  std::vector<SceneBox> objects_;
+  std::vector<MarkerSphere> markers_;
+  std::vector<PointLight> lights_;
+  double ambient_ = 0.35;
+};
+
+}  // namespace lmsckf::synth

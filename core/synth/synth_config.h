@@ -1,0 +1,48 @@
+#pragma once
+// Everything that defines a synthetic sequence. Defaults make a 10 s "demo"
+// clip with the real EuRoC calibration and medium difficulty.
+#include <cstdint>
+#include <string>
+
+#include "common/config.h"
+#include "synth/imu_synth.h"
+#include "synth/light_profile.h"
+#include "synth/renderer.h"
+#include "synth/scene.h"
+
+namespace lmsckf::synth {
+
+struct SynthConfig {
+  // Motion: a TUM file (t[s] tx ty tz qx qy qz qw) or EuRoC ground-truth CSV, else a builtin.
+  std::string traj_file;         ///< empty: use `builtin`
+  std::string builtin = "demo";  ///< demo | circle | figure8
+  double start_s = 0.0;          ///< window start, seconds after the trajectory's first pose
+  double duration_s = 10.0;      ///< window length (<= 0: to the end of the file)
+  double knot_dt_s = 0.1;        ///< spline knot spacing (smoothing of a real trajectory)
+
+  std::string difficulty = "medium";  ///< none | easy | medium | difficult
+  double bright_lead_s = 2.0;         ///< no dark episode before this time (filter initialization)
+  uint64_t seed = 1;
+  bool blur = false;           ///< longer exposure (auto-exposure) in the dark -> motion blur
+  int blur_subframes_max = 6;  ///< renders averaged over the longest exposure
+
+  std::string calib_dir;     ///< EuRoC folder (or mav0) with sensor.yaml files; empty = embedded EuRoC
+  std::string textures_dir;  ///< photos for the surfaces; empty = the repository's tools/synth/textures
+  int threads = 2;           ///< render threads
+  bool force = false;        ///< allow writing into a non-empty output folder (replaces its mav0)
+  int png_compression = 1;   ///< 0..9 (1: fast, about 1.4x larger than 9)
+
+  ImuNoiseConfig imu;
+  SceneConfig scene;
+  SensorConfig sensor;
+
+  /// Reads every field above (nested maps `imu`, `scene`, `sensor`); unknown keys are errors.
+  static SynthConfig fromYaml(const ConfigNode& node);
+  /// Throws ConfigError for inconsistent values.
+  void validate() const;
+};
+
+/// The repository's texture folder compiled into the library (tools/synth/textures).
+std::string defaultTexturesDir();
+
+}  // namespace lmsckf::synth

@@ -1,0 +1,47 @@
+#pragma once
+// Mip-mapped grey textures with mirrored repeat (seamless tiling of photos)
+// and trilinear sampling chosen by the pixel footprint, so that distant or
+// grazing surfaces are low-pass filtered instead of aliasing (shimmering).
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <string>
+#include <vector>
+
+namespace lmsckf::synth {
+
+class MipTexture {
+ public:
+  static constexpr int kSize = 512;  ///< level-0 size (square, power of two)
+  /// From any grey or colour image: centre square crop, resized to kSize.
+  explicit MipTexture(const cv::Mat& image, std::string name = "");
+  /// Trilinear sample at texture coordinates (u, v) (1 = one texture width),
+  /// with `footprint_texels` = pixel footprint measured in level-0 texels.
+  /// Returns reflectance in [0, 1].
+  float sample(double u, double v, double footprint_texels) const;
+  const std::string& name() const { return name_; }
+  float mean() const { return mean_; }
+
+ private:
+  float bilinear(int level, double x, double y) const;
+  std::vector<cv::Mat> levels_;  // CV_8UC1, kSize >> l
+  std::string name_;
+  float mean_ = 0.5f;
+};
+
+/// The textures of a scene: every *.png / *.jpg in `dir` (sorted by name), or
+/// procedural ones (noise, tiles, blobs) when `dir` is empty, missing or holds
+/// no image, so that the generator never fails for lack of textures.
+class TextureBank {
+ public:
+  static TextureBank load(const std::string& dir, uint64_t seed);
+  static TextureBank procedural(uint64_t seed, int count = 8);
+  size_t size() const { return textures_.size(); }
+  const MipTexture& operator[](size_t i) const { return textures_[i]; }
+  bool isProcedural() const { return procedural_; }
+
+ private:
+  std::vector<MipTexture> textures_;
+  bool procedural_ = false;
+};
+
+}  // namespace lmsckf::synth
