@@ -26,8 +26,10 @@ foreach(_idl ${_idls})
   add_custom_command(
     OUTPUT ${_files}
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${_scratch}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${_scratch} ${_out}
-    COMMAND ${FASTDDSGEN} -cs -typeros2 -replace -I ${_idl_root} -d ${_scratch} ${_idl}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${_scratch}/tmp ${_out}
+    # -t: a private temp dir; parallel runs sharing the default one corrupt
+    # each other's preprocessed input.
+    COMMAND ${FASTDDSGEN} -cs -typeros2 -replace -I ${_idl_root} -t ${_scratch}/tmp -d ${_scratch} ${_idl}
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_scratch}/${_name}.h ${_scratch}/${_name}.cxx
             ${_scratch}/${_name}PubSubTypes.h ${_scratch}/${_name}PubSubTypes.cxx ${_out}/
     DEPENDS ${_idls}

@@ -1,0 +1,50 @@
+#pragma once
+// Small helpers shared by component mains: parameters, calibration, stamps.
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "dataset/calibration.h"
+
+namespace lmsckf::dds {
+
+/// Wall clock in ns (latency measurement across processes on one host).
+inline int64_t wallNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+/// Removes "--flag VALUE" from `extra`; returns VALUE or `fallback`.
+inline std::string takeOption(std::vector<std::string>& extra, const std::string& flag, const std::string& fallback) {
+  for (size_t i = 0; i < extra.size(); ++i) {
+    if (extra[i] != flag) continue;
+    if (i + 1 >= extra.size()) throw InputError(flag, "needs a value");
+    const std::string v = extra[i + 1];
+    extra.erase(extra.begin() + static_cast<long>(i), extra.begin() + static_cast<long>(i) + 2);
+    return v;
+  }
+  return fallback;
+}
+/// Removes "--flag"; true when present.
+inline bool takeFlag(std::vector<std::string>& extra, const std::string& flag) {
+  for (size_t i = 0; i < extra.size(); ++i) {
+    if (extra[i] == flag) {
+      extra.erase(extra.begin() + static_cast<long>(i));
+      return true;
+    }
+  }
+  return false;
+}
+/// Throws InputError for any argument left over.
+inline void rejectUnknown(const std::vector<std::string>& extra) {
+  if (!extra.empty()) throw InputError(extra.front(), "unknown argument");
+}
+
+/// `--calib DIR` (EuRoC layout with sensor.yaml files) or the embedded EuRoC calibration.
+inline StereoCalibration calibrationFrom(const std::string& dir) {
+  return dir.empty() ? eurocDefaultCalibration() : loadStereoCalibration(dir);
+}
+
+}  // namespace lmsckf::dds

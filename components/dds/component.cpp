@@ -1,0 +1,184 @@
+#include "dds/component.h"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdlib>
+#include <iostream>
+
+#include "common/error.h"
+#include "dds/conversions.h"
+
+namespace lmsckf::dds {
+
+ComponentOptions ComponentOptions::parse(int argc, char** argv, const std::string& default_name) {
+  ComponentOptions o;
+  o.name = default_name;
+  o.dds.name = default_name;
+  if (const char* d = std::getenv("LMSCKF_DOMAIN_ID")) o.dds.domain_id = std::atoi(d);
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw InputError(a, "needs a value");
+      return argv[++i];
+    };
+    if (a == "--params") {
+      o.params_file = value();
+    } else if (a == "--domain") {
+      const std::string v = value();
+      try {
+        o.dds.domain_id = std::stoi(v);
+      } catch (const std::exception&) {
+        throw InputError("--domain", "not a number: '" + v + "'");
+      }
+    } else if (a == "--transport") {
+      o.dds.transport = parseTransportMode(value());
+    } else if (a == "--dds-profile") {
+      o.dds.profile_file = value();
+    } else if (a == "--peer") {
+      o.dds.initial_peers.push_back(value());
+    } else if (a == "--remap") {
+      o.remaps.add(value());
+    } else if (a == "--best-effort") {
+      o.best_effort = true;
+    } else if (a == "--name") {
+      o.name = value();
+      o.dds.name = o.name;
+    } else if (a == "--status-period") {
+      o.status_period_s = std::atof(value().c_str());
+      if (!(o.status_period_s > 0.0)) throw InputError("--status-period", "must be > 0");
+    } else {
+      o.extra.push_back(a);
+    }
+  }
+  if (o.dds.domain_id < 0 || o.dds.domain_id > 232)
+    throw InputError("--domain", "must be in [0, 232], got " + std::to_string(o.dds.domain_id));
+  return o;
+}
+
+namespace {
+std::atomic<bool> g_shutdown_requested{false};
+}
+
+void blockShutdownSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+int waitForShutdown() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGUSR1);
+  int sig = 0;
+  sigwait(&set, &sig);
+  return g_shutdown_requested ? 0 : sig;
+}
+
+void requestShutdown() {
+  g_shutdown_requested = true;
+  kill(getpid(), SIGUSR1);
+}
+
+void RateMeter::tick() {
+  ++total_;
+  std::lock_guard<std::mutex> lock(m_);
+  const auto now = std::chrono::steady_clock::now();
+  t_.push_back(now);
+  if (t_.size() > 4096) t_.erase(t_.begin(), t_.begin() + 2048);
+}
+
+double RateMeter::hz(double window_s) const {
+  std::lock_guard<std::mutex> lock(m_);
+  const auto now = std::chrono::steady_clock::now();
+  const auto from =
+      now - std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(window_s));
+  size_t n = 0;
+  for (auto it = t_.rbegin(); it != t_.rend() && *it >= from; ++it) ++n;
+  return static_cast<double>(n) / window_s;
+}
+
+StatusReporter::StatusReporter(Participant& participant, const ComponentOptions& options)
+    : name_(options.name),
+      period_s_(options.status_period_s),
+      writer_(participant, options.topic(topic::kStatus), StreamQos::estimate(1)) {
+  thread_ = std::thread([this] { loop(); });
+}
+
+StatusReporter::~StatusReporter() {
+  stop();
+}
+
+void StatusReporter::setState(const std::string& state) {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (state == state_) return;
+    state_ = state;
+    dirty_ = true;
+  }
+  cv_.notify_all();
+}
+
+void StatusReporter::setDetail(const std::string& key, const std::string& value) {
+  std::lock_guard<std::mutex> lock(m_);
+  details_[key] = value;
+}
+
+void StatusReporter::stop() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (stop_) return;
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  publish(false);
+  writer_.waitForAcknowledgments(std::chrono::milliseconds(200));
+}
+
+void StatusReporter::publish(bool alive) {
+  lmsckf_msgs::msg::ComponentStatus s;
+  const int64_t now_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  std_msgs::msg::Header h;
+  h.stamp(toTimeMsg(now_ns));
+  h.frame_id("");
+  s.header(h);
+  s.name(name_);
+  s.alive(alive);
+  s.rate_in_hz(in_.hz());
+  s.rate_out_hz(out_.hz());
+  s.messages_in(in_.total());
+  s.messages_out(out_.total());
+  s.queue_drops(drops_);
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    s.state(alive ? state_ : "stopped");
+    for (const auto& kv : details_) {
+      lmsckf_msgs::msg::KeyValue k;
+      k.key(kv.first);
+      k.value(kv.second);
+      s.details().push_back(k);
+    }
+  }
+  writer_.write(s);
+}
+
+void StatusReporter::loop() {
+  std::unique_lock<std::mutex> lock(m_);
+  while (!stop_) {
+    cv_.wait_for(lock, std::chrono::duration<double>(period_s_), [&] { return stop_ || dirty_; });
+    if (stop_) break;
+    dirty_ = false;
+    lock.unlock();
+    publish(true);
+    lock.lock();
+  }
+}
+
+}  // namespace lmsckf::dds

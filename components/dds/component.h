@@ -1,0 +1,96 @@
+#pragma once
+// What every component process shares: command-line options, the
+// participant, signal handling and health (ComponentStatus) publishing.
+//
+//   <component> [--params FILE] [--domain N] [--transport shm+udp|udp|shm]
+//               [--dds-profile FILE.xml] [--peer IPv4]... [--remap from:=to]...
+//               [--best-effort] [--name NAME] [--status-period S]
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds/endpoint.h"
+#include "dds/participant.h"
+#include "dds/qos.h"
+#include "dds/topics.h"
+
+namespace lmsckf::dds {
+
+struct ComponentOptions {
+  std::string name;         ///< component name (status, logs)
+  std::string params_file;  ///< module parameters (launch_cfg/params/*.yaml); "" = defaults
+  ParticipantConfig dds;
+  Remaps remaps;
+  /// Sensor streams best-effort (ROS 2 sensor-data QoS) instead of reliable.
+  bool best_effort = false;
+  double status_period_s = 1.0;
+  /// Arguments this parser did not consume (component-specific flags).
+  std::vector<std::string> extra;
+
+  /// Parses the common flags; LMSCKF_DOMAIN_ID in the environment sets the
+  /// default domain. Throws InputError naming the bad flag.
+  static ComponentOptions parse(int argc, char** argv, const std::string& default_name);
+  /// Sensor stream QoS for this run (reliable unless --best-effort).
+  StreamQos sensorQos(int depth) const { return StreamQos::sensor(!best_effort, depth); }
+  /// DDS name of a ROS topic after remapping.
+  std::string topic(const std::string& ros_name) const { return rosTopic(remaps.resolve(ros_name)); }
+};
+
+/// Blocks SIGINT/SIGTERM in every thread (call first in main, before any
+/// thread exists) so that waitForShutdown() receives them synchronously.
+void blockShutdownSignals();
+/// Waits for SIGINT/SIGTERM or requestShutdown(); returns the signal (0 if requested).
+int waitForShutdown();
+void requestShutdown();
+
+/// Rate over a sliding window of the last `window_s` seconds.
+class RateMeter {
+ public:
+  void tick();
+  double hz(double window_s = 2.0) const;
+  uint64_t total() const { return total_; }
+
+ private:
+  mutable std::mutex m_;
+  std::vector<std::chrono::steady_clock::time_point> t_;
+  std::atomic<uint64_t> total_{0};
+};
+
+/// Publishes lmsckf_msgs/ComponentStatus on /lmsckf/status every period and
+/// on every state change; a last message with alive=false at stop().
+class StatusReporter {
+ public:
+  StatusReporter(Participant& participant, const ComponentOptions& options);
+  ~StatusReporter();
+  void countIn() { in_.tick(); }
+  void countOut() { out_.tick(); }
+  void countDrop(uint64_t n = 1) { drops_ += n; }
+  void setState(const std::string& state);
+  void setDetail(const std::string& key, const std::string& value);
+  void stop();
+
+ private:
+  void publish(bool alive);
+  void loop();
+
+  std::string name_;
+  double period_s_;
+  Writer<lmsckf_msgs::msg::ComponentStatus> writer_;
+  RateMeter in_, out_;
+  std::atomic<uint64_t> drops_{0};
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::string state_ = "starting";
+  std::map<std::string, std::string> details_;
+  bool stop_ = false;
+  bool dirty_ = true;
+  std::thread thread_;
+};
+
+}  // namespace lmsckf::dds
