@@ -8,6 +8,7 @@
 //   t_s, b_x, b_y, b_z, sigma_x, sigma_y, sigma_z, gt_x, gt_y, gt_z, static, gravity
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -25,12 +26,18 @@ void usage() {
   std::cerr << "usage: lmsckf_gyro_bias --dataset DIR --out bias.csv [--gt FILE] [--config YAML]\n"
                "                        [--mode paper|error_state] [--after S] [--tol RADPS] [--every N]\n"
                "  --gt      ground truth with biases (EuRoC CSV); default: the dataset's\n"
-               "            state_groundtruth_estimate0/data.csv when present\n"
+               "            state_groundtruth_estimate0/data.csv (or gt0/data.csv) when present\n"
                "  --config  parameter file (launch_cfg/params/gyro_bias.yaml layout)\n"
                "  --mode    overrides the config's mode\n"
                "  --after   RMSE window start, seconds after the first sample (default 3)\n"
                "  --tol     convergence tolerance, rad/s (default 2e-3)\n"
                "  --every   write one CSV row every N samples (default 10)\n";
+}
+
+std::string findMav0(const std::string& dir) {
+  const std::filesystem::path p(dir);
+  if (std::filesystem::is_directory(p / "mav0")) return (p / "mav0").string();
+  return p.string();
 }
 
 std::string fmt(double v, const char* f = "%.5f") {
@@ -98,14 +105,30 @@ int main(int argc, char** argv) {
         throw ConfigError("command line: --mode must be paper or error_state, got '" + mode + "'");
     }
 
-    const EurocDataset ds = EurocDataset::open(dataset_dir);
+    // A full EuRoC folder goes through EurocDataset; an IMU-only folder (no
+    // cameras, e.g. the V1_02 IMU + ground-truth excerpt) is read directly.
+    const std::string mav0 = findMav0(dataset_dir);
+    ImuCalibration imu_calib = eurocDefaultCalibration().imu;
+    std::string imu_csv = mav0 + "/imu0/data.csv";
+    std::string default_gt;
+    try {
+      const EurocDataset ds = EurocDataset::open(dataset_dir);
+      imu_calib = ds.calibration().imu;
+      imu_csv = ds.imuCsv();
+      if (ds.hasGroundTruth()) default_gt = ds.groundTruthCsv();
+    } catch (const InputError& e) {
+      if (!std::filesystem::exists(imu_csv)) throw;
+      std::cerr << "note: not a full EuRoC folder (" << e.what() << "); reading " << imu_csv << " only\n";
+      if (std::filesystem::exists(mav0 + "/imu0/sensor.yaml"))
+        imu_calib = loadImuCalibration(mav0 + "/imu0/sensor.yaml");
+    }
+    for (const char* sub : {"/state_groundtruth_estimate0/data.csv", "/gt0/data.csv"}) {
+      if (default_gt.empty() && std::filesystem::exists(mav0 + sub)) default_gt = mav0 + sub;
+    }
     GroundTruth gt;
     bool have_gt = false;
-    if (!gt_file.empty()) {
-      gt = loadGroundTruth(gt_file);
-      have_gt = true;
-    } else if (ds.hasGroundTruth()) {
-      gt = ds.loadGroundTruth();
+    if (!gt_file.empty() || !default_gt.empty()) {
+      gt = loadGroundTruth(gt_file.empty() ? default_gt : gt_file);
       have_gt = true;
     }
     if (have_gt && !gt.has_velocity_and_biases) {
@@ -113,12 +136,12 @@ int main(int argc, char** argv) {
       have_gt = false;
     }
 
-    bias::GyroBiasCorrector corrector(cfg, ds.calibration().imu);
+    bias::GyroBiasCorrector corrector(cfg, imu_calib);
     std::ofstream out(out_csv);
     if (!out) throw InputError(out_csv, "cannot open for writing");
     out << "t_s,b_x,b_y,b_z,sigma_x,sigma_y,sigma_z,gt_x,gt_y,gt_z,static,gravity\n";
 
-    ImuCsvReader reader = ds.openImu();
+    ImuCsvReader reader(imu_csv);
     ImuSample s;
     std::vector<bias::BiasTrackPoint> track;
     long n = 0;
@@ -150,7 +173,7 @@ int main(int argc, char** argv) {
     const auto& c = corrector.counters();
     const auto obs = corrector.observability();
     const GyroBiasEstimate& e = corrector.estimate();
-    std::printf("dataset      %s (%ld IMU samples, %.1f s)\n", ds.mav0Dir().c_str(), n,
+    std::printf("dataset      %s (%ld IMU samples, %.1f s)\n", mav0.c_str(), n,
                 track.empty() ? 0.0 : toSeconds(track.back().t_ns - t0));
     std::printf("mode         %s\n", bias::toString(cfg.mode).c_str());
     std::printf("final bias   (%.5f, %.5f, %.5f) rad/s  sigma (%.5f, %.5f, %.5f)  valid %s\n", e.bias_radps.x(),

@@ -1,0 +1,3 @@
+lmsckf_gtest(NAME test_bias
+  SOURCES test_attitude_kinematics.cpp test_gyro_bias_corrector.cpp test_bias_config.cpp test_bias_real_data.cpp
+  DEPS lmsckf_bias lmsckf_dataset)
