@@ -72,6 +72,9 @@ FastHomomorphic::FastHomomorphic(const HomomorphicParams& p) : p_(p) {
     }
   h_min_ = lo;
   code_scale_ = (kCodes - 1) / std::max(hi - lo, 1e-9);
+  // code = (rH L - k LP - h_min) * scale, rounded: lut_code_ holds the part
+  // that depends on the pixel, the low-pass part is subtracted per pixel.
+  for (int i = 0; i < 256; ++i) lut_code_[i] = static_cast<float>((p_.r_h * lut_log_[i] - h_min_) * code_scale_ + 0.5);
 }
 
 void FastHomomorphic::prepare(int width, int height) {
@@ -92,6 +95,31 @@ void FastHomomorphic::prepare(int width, int height) {
       const double uu = u * ux, vv = v * vy;
       gauss_low_.at<float>(v, u) = static_cast<float>(std::exp(-p_.c * (uu * uu + vv * vv) / (p_.d0 * p_.d0)));
     }
+  // Coefficients with Gaussian gain above 1e-6 along each axis.
+  const double u_max = p_.d0 * std::sqrt(std::log(1e6) / p_.c);
+  kx_ = std::min(wl_, static_cast<int>(std::ceil(u_max / ux)) + 1);
+  ky_ = std::min(hl_, static_cast<int>(std::ceil(u_max / vy)) + 1);
+  truncated_ = kx_ <= 64 && ky_ <= 64;
+  if (truncated_) {
+    auto basis = [](int k, int n, std::vector<float>& m) {
+      m.assign(static_cast<size_t>(k) * n, 0.f);
+      for (int u = 0; u < k; ++u)
+        for (int i = 0; i < n; ++i)
+          m[static_cast<size_t>(u) * n + i] =
+              static_cast<float>(std::sqrt((u == 0 ? 1.0 : 2.0) / n) * std::cos(M_PI * u * (i + 0.5) / n));
+    };
+    basis(kx_, wl_, cx_);
+    basis(ky_, hl_, cy_);
+    cxt_.assign(static_cast<size_t>(wl_) * kx_, 0.f);
+    for (int u = 0; u < kx_; ++u)
+      for (int i = 0; i < wl_; ++i) cxt_[static_cast<size_t>(i) * kx_ + u] = cx_[static_cast<size_t>(u) * wl_ + i];
+    g_trunc_.resize(static_cast<size_t>(ky_) * kx_);
+    for (int v = 0; v < ky_; ++v)
+      for (int u = 0; u < kx_; ++u) g_trunc_[static_cast<size_t>(v) * kx_ + u] = gauss_low_.at<float>(v, u);
+    t1_.resize(static_cast<size_t>(hl_) * kx_);
+    f_.resize(static_cast<size_t>(ky_) * kx_);
+    t2_.resize(static_cast<size_t>(hl_) * kx_);
+  }
   x0_.resize(width);
   wx_.resize(width);
   for (int x = 0; x < width; ++x) {
@@ -110,10 +138,14 @@ void FastHomomorphic::prepare(int width, int height) {
   row_la_.assign(width, 0.f);
   wk_.resize(s_);
   for (int k = 0; k < s_; ++k) wk_[k] = (k + 0.5f) / static_cast<float>(s_);
-  low_.create(hl_, wl_, CV_32F);
+  for (cv::Mat& l : low_) l.create(hl_, wl_, CV_32F);
+  row_q_.assign(width, 0);
 }
 
-void FastHomomorphic::lowPass(const cv::Mat& mono8) {
+void FastHomomorphic::lowPass(int slot, const cv::Mat& mono8) {
+  CV_Assert(mono8.type() == CV_8UC1 && !mono8.empty() && slot >= 0 && slot < kSlots);
+  prepare(mono8.cols, mono8.rows);
+  cv::Mat& low = low_[slot];
   const int wp = wl_ * s_, hp = hl_ * s_;
   cv::Mat src = mono8;
   if (wp != mono8.cols || hp != mono8.rows)
@@ -131,55 +163,121 @@ void FastHomomorphic::lowPass(const cv::Mat& mono8) {
         acc_[xl] += sum;
       }
     }
-    float* out = low_.ptr<float>(yl);
+    float* out = low.ptr<float>(yl);
     for (int xl = 0; xl < wl_; ++xl) out[xl] = acc_[xl] * inv_area;
   }
-  cv::dct(low_, low_dct_);
-  low_dct_ = low_dct_.mul(gauss_low_);
-  cv::idct(low_dct_, low_);
+  if (truncated_) {
+    truncatedLowPass(low);
+  } else {
+    cv::dct(low, low_dct_);
+    low_dct_ = low_dct_.mul(gauss_low_);
+    cv::idct(low_dct_, low);
+  }
 }
 
-void FastHomomorphic::logCodes(const cv::Mat& mono8, cv::Mat& codes, std::vector<uint32_t>& histogram) {
-  CV_Assert(mono8.type() == CV_8UC1 && !mono8.empty());
-  if (histogram.size() != static_cast<size_t>(kCodes)) histogram.assign(kCodes, 0);
-  prepare(mono8.cols, mono8.rows);
-  lowPass(mono8);
-  codes.create(mono8.rows, mono8.cols, CV_16UC1);
-  const float scale = static_cast<float>(code_scale_);
-  // Folding the constants: code = (rH L - k LP - h_min) * scale + 0.5.
-  const float a = static_cast<float>(p_.r_h) * scale;
-  const float b = static_cast<float>(p_.r_h - p_.r_l) * scale;
-  const float off = static_cast<float>(-h_min_) * scale + 0.5f;
-  float lut_a[256];
-  for (int i = 0; i < 256; ++i) lut_a[i] = a * lut_log_[i] + off;
-  uint32_t* hist = histogram.data();
-  for (int y = 0; y < mono8.rows; ++y) {
-    const double yl = (y + 0.5) / s_ - 0.5;
-    int y0 = static_cast<int>(std::floor(yl));
-    float wy = static_cast<float>(yl - y0);
-    if (y0 < 0) y0 = 0, wy = 0.f;
-    if (y0 > hl_ - 1) y0 = hl_ - 1, wy = 0.f;
-    const int y1 = std::min(y0 + 1, hl_ - 1);
-    const float* r0 = low_.ptr<float>(y0);
-    const float* r1 = low_.ptr<float>(y1);
-    for (int xl = 0; xl < wl_; ++xl) row_lp_[xl] = b * (r0[xl] + wy * (r1[xl] - r0[xl]));
-    row_lp_[wl_] = row_lp_[wl_ - 1];
-    upsampleRow();
-    const uint8_t* in = mono8.ptr<uint8_t>(y);
-    uint16_t* out = codes.ptr<uint16_t>(y);
-    const float* lp = row_full_.data();
-    float* la = row_la_.data();
-    // Split in two loops so that the second (no table look-up) vectorizes.
-    for (int x = 0; x < mono8.cols; ++x) la[x] = lut_a[in[x]];
-    const float hi = static_cast<float>(kCodes - 1);
-    for (int x = 0; x < mono8.cols; ++x) {
-      const float q = std::min(std::max(la[x] - lp[x], 0.f), hi);
-      out[x] = static_cast<uint16_t>(static_cast<int>(q));
+void FastHomomorphic::truncatedLowPass(cv::Mat& low) {
+  // F = Cy L Cx^T (ky x kx), F *= G, LP = Cy^T F Cx. Every product is
+  // written as rows += scalar * row so that the compiler vectorizes it.
+  const size_t kx = kx_, wl = wl_;
+  std::fill(t1_.begin(), t1_.end(), 0.f);
+  for (int y = 0; y < hl_; ++y) {
+    const float* l = low.ptr<float>(y);
+    float* t = t1_.data() + y * kx;
+    for (size_t n = 0; n < wl; ++n) {
+      const float a = l[n];
+      const float* c = cxt_.data() + n * kx;
+      for (size_t u = 0; u < kx; ++u) t[u] += a * c[u];
     }
-    // Percentiles need only a fair sample: every second row and column
-    // (a quarter of the pixels) keeps the histogram cheap.
-    if ((y & 1) == 0)
-      for (int x = 0; x < mono8.cols; x += 2) ++hist[out[x]];
+  }
+  std::fill(f_.begin(), f_.end(), 0.f);
+  for (int v = 0; v < ky_; ++v) {
+    float* f = f_.data() + v * kx;
+    for (int y = 0; y < hl_; ++y) {
+      const float a = cy_[static_cast<size_t>(v) * hl_ + y];
+      const float* t = t1_.data() + y * kx;
+      for (size_t u = 0; u < kx; ++u) f[u] += a * t[u];
+    }
+    const float* g = g_trunc_.data() + v * kx;
+    for (size_t u = 0; u < kx; ++u) f[u] *= g[u];
+  }
+  std::fill(t2_.begin(), t2_.end(), 0.f);
+  for (int y = 0; y < hl_; ++y) {
+    float* t = t2_.data() + y * kx;
+    for (int v = 0; v < ky_; ++v) {
+      const float a = cy_[static_cast<size_t>(v) * hl_ + y];
+      const float* f = f_.data() + v * kx;
+      for (size_t u = 0; u < kx; ++u) t[u] += a * f[u];
+    }
+  }
+  for (int y = 0; y < hl_; ++y) {
+    float* l = low.ptr<float>(y);
+    std::fill(l, l + wl, 0.f);
+    const float* t = t2_.data() + y * kx;
+    for (size_t u = 0; u < kx; ++u) {
+      const float a = t[u];
+      const float* c = cx_.data() + u * wl;
+      for (size_t n = 0; n < wl; ++n) l[n] += a * c[n];
+    }
+  }
+}
+
+void FastHomomorphic::lowPassRow(int slot, int y, float gain) {
+  const double yl = (y + 0.5) / s_ - 0.5;
+  int y0 = static_cast<int>(std::floor(yl));
+  float wy = static_cast<float>(yl - y0);
+  if (y0 < 0) y0 = 0, wy = 0.f;
+  if (y0 > hl_ - 1) y0 = hl_ - 1, wy = 0.f;
+  const int y1 = std::min(y0 + 1, hl_ - 1);
+  const float* r0 = low_[slot].ptr<float>(y0);
+  const float* r1 = low_[slot].ptr<float>(y1);
+  for (int xl = 0; xl < wl_; ++xl) row_lp_[xl] = gain * (r0[xl] + wy * (r1[xl] - r0[xl]));
+  row_lp_[wl_] = row_lp_[wl_ - 1];
+  upsampleRow();
+}
+
+void FastHomomorphic::sampleHistogram(int slot, const cv::Mat& mono8, std::vector<uint32_t>& histogram) {
+  CV_Assert(mono8.cols == width_ && mono8.rows == height_ && slot >= 0 && slot < kSlots);
+  if (histogram.size() != static_cast<size_t>(kCodes)) histogram.assign(kCodes, 0);
+  const float b = static_cast<float>((p_.r_h - p_.r_l) * code_scale_);
+  uint32_t* hist = histogram.data();
+  // Percentiles need only a fair sample: every second row and column (a
+  // quarter of the pixels) keeps this pass cheap.
+  for (int y = 0; y < mono8.rows; y += 2) {
+    lowPassRow(slot, y, b);
+    const uint8_t* in = mono8.ptr<uint8_t>(y);
+    const float* lp = row_full_.data();
+    for (int x = 0; x < mono8.cols; x += 2) {
+      int q = static_cast<int>(lut_code_[in[x]] - lp[x]);
+      q = q < 0 ? 0 : (q > kCodes - 1 ? kCodes - 1 : q);
+      ++hist[q];
+    }
+  }
+}
+
+void FastHomomorphic::map(int slot, const cv::Mat& mono8, const std::vector<uint8_t>& lut, cv::Mat& out8) {
+  CV_Assert(mono8.cols == width_ && mono8.rows == height_ && slot >= 0 && slot < kSlots);
+  CV_Assert(lut.size() == static_cast<size_t>(kCodes));
+  out8.create(mono8.size(), CV_8UC1);
+  const float b = static_cast<float>((p_.r_h - p_.r_l) * code_scale_);
+  const uint8_t* t = lut.data();
+  const float hi = static_cast<float>(kCodes - 1);
+  const int w = mono8.cols;
+  for (int y = 0; y < mono8.rows; ++y) {
+    lowPassRow(slot, y, b);
+    const uint8_t* __restrict in = mono8.ptr<uint8_t>(y);
+    uint8_t* __restrict out = out8.ptr<uint8_t>(y);
+    const float* __restrict lp = row_full_.data();
+    float* __restrict la = row_la_.data();
+    int* __restrict q = row_q_.data();
+    // Three loops so that the middle one (no table look-up) vectorizes.
+    for (int x = 0; x < w; ++x) la[x] = lut_code_[in[x]];
+    for (int x = 0; x < w; ++x) {
+      float v = la[x] - lp[x];
+      v = v < 0.f ? 0.f : v;
+      v = v > hi ? hi : v;
+      q[x] = static_cast<int>(v);
+    }
+    for (int x = 0; x < w; ++x) out[x] = t[q[x]];
   }
 }
 
@@ -211,26 +309,14 @@ void FastHomomorphic::upsampleRow() {
 }
 
 void FastHomomorphic::logImage(const cv::Mat& mono8, cv::Mat& h) {
-  CV_Assert(mono8.type() == CV_8UC1 && !mono8.empty());
-  prepare(mono8.cols, mono8.rows);
-  lowPass(mono8);
+  lowPass(0, mono8);
   h.create(mono8.rows, mono8.cols, CV_32F);
   const float rh = static_cast<float>(p_.r_h), k = static_cast<float>(p_.r_h - p_.r_l);
   for (int y = 0; y < mono8.rows; ++y) {
-    const double yl = (y + 0.5) / s_ - 0.5;
-    int y0 = static_cast<int>(std::floor(yl));
-    float wy = static_cast<float>(yl - y0);
-    if (y0 < 0) y0 = 0, wy = 0.f;
-    if (y0 > hl_ - 1) y0 = hl_ - 1, wy = 0.f;
-    const int y1 = std::min(y0 + 1, hl_ - 1);
-    const float* r0 = low_.ptr<float>(y0);
-    const float* r1 = low_.ptr<float>(y1);
-    for (int xl = 0; xl < wl_; ++xl) row_lp_[xl] = r0[xl] + wy * (r1[xl] - r0[xl]);
-    row_lp_[wl_] = row_lp_[wl_ - 1];
-    upsampleRow();
+    lowPassRow(0, y, k);
     const uint8_t* in = mono8.ptr<uint8_t>(y);
     float* out = h.ptr<float>(y);
-    for (int x = 0; x < mono8.cols; ++x) out[x] = rh * lut_log_[in[x]] - k * row_full_[x];
+    for (int x = 0; x < mono8.cols; ++x) out[x] = rh * lut_log_[in[x]] - row_full_[x];
   }
 }
 

@@ -41,19 +41,25 @@ cv::Point2d lowPassSigmaPx(const HomomorphicParams& p, int width, int height);
 int fastDownsampleFactor(const HomomorphicParams& p, int width, int height);
 
 /// Fast path. Computes h = rH*L - (rH-rL)*LP(L) with the low-pass part at low
-/// resolution, quantized to 16-bit codes on a fixed log-domain grid (see
-/// codeToLog) so that the tone mapping can be one table shared by both images.
+/// resolution, as 16-bit codes on a fixed log-domain grid (codeToLog), in
+/// three steps so that the two images of a pair share one tone curve:
+///   1. lowPass(slot, img)          block means of L, small DCT, Gaussian, IDCT
+///   2. sampleHistogram(slot, img)  codes of every second row and column -> histogram
+///   3. map(slot, img, lut, out8)   out8 = lut[code] at every pixel (lut from the pooled histogram)
+/// `slot` (0 or 1) keeps the low-pass part of each camera between the steps.
 /// Reuses its buffers between calls; not thread-safe.
 class FastHomomorphic {
  public:
   static constexpr int kCodes = 16384;
+  static constexpr int kSlots = 2;
 
   explicit FastHomomorphic(const HomomorphicParams& p);
 
-  /// Writes the codes of h (CV_16UC1) and adds the codes of every second row and
-  /// column to `histogram` (kCodes bins; used for the stretch percentiles).
-  void logCodes(const cv::Mat& mono8, cv::Mat& codes, std::vector<uint32_t>& histogram);
-  /// Same h in floating point (no quantization), CV_32F; for tests and analysis.
+  void lowPass(int slot, const cv::Mat& mono8);
+  void sampleHistogram(int slot, const cv::Mat& mono8, std::vector<uint32_t>& histogram);
+  void map(int slot, const cv::Mat& mono8, const std::vector<uint8_t>& lut, cv::Mat& out8);
+
+  /// h in floating point (no quantization), CV_32F; for tests and analysis (uses slot 0).
   void logImage(const cv::Mat& mono8, cv::Mat& h);
 
   /// The log-domain value a code stands for.
@@ -62,19 +68,30 @@ class FastHomomorphic {
 
  private:
   void prepare(int width, int height);
-  void lowPass(const cv::Mat& mono8);
+  /// row_full_ = the low-pass part of row y, scaled to code units.
+  void lowPassRow(int slot, int y, float gain);
   void upsampleRow();
+  void truncatedLowPass(cv::Mat& low);
 
   HomomorphicParams p_;
   float lut_log_[256];
+  float lut_code_[256];  ///< rH L(v) in code units, offset and rounding folded in
   double h_min_ = 0, code_scale_ = 1;
   // Per-size tables.
   int width_ = 0, height_ = 0, s_ = 1, wl_ = 0, hl_ = 0;
   cv::Mat gauss_low_;  ///< Gaussian gain on the low-res DCT grid (CV_32F)
   std::vector<int> x0_;
-  std::vector<float> wx_;
-  cv::Mat low_, low_dct_;  ///< block means of L, then LP at low resolution
-  std::vector<float> acc_, row_lp_, row_full_, row_la_, wk_;
+  std::vector<float> wx_, wk_;
+  cv::Mat low_[kSlots];  ///< LP of each slot at low resolution
+  cv::Mat low_dct_;
+  // Truncated separable DCT (only the kx_ x ky_ coefficients the Gaussian
+  // leaves above 1e-6; avoids cv::dct, whose thread pool costs more than
+  // the transform at this size): cx_ kx_ x wl_, cy_ ky_ x hl_ basis rows.
+  int kx_ = 0, ky_ = 0;
+  bool truncated_ = false;
+  std::vector<float> cx_, cxt_, cy_, g_trunc_, t1_, f_, t2_;
+  std::vector<float> acc_, row_lp_, row_full_, row_la_;
+  std::vector<int> row_q_;
 };
 
 }  // namespace lmsckf::enhance

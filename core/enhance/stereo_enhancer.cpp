@@ -33,11 +33,15 @@ double StereoEnhancer::pooledMean(const cv::Mat* in, int n) const {
 
 void StereoEnhancer::runHomomorphicFast(const cv::Mat* in, cv::Mat* out, int n) {
   hist_.assign(FastHomomorphic::kCodes, 0);
-  for (int i = 0; i < n; ++i) fast_.logCodes(in[i], codes_[i], hist_);
+  for (int i = 0; i < n; ++i) {
+    fast_.lowPass(i, in[i]);
+    fast_.sampleHistogram(i, in[i], hist_);
+  }
+  // One tone curve from the pooled histogram of both images.
   const HomomorphicParams& p = cfg_.homomorphic;
   stats_.stretch = stretchFromCodes(hist_, fast_, p.stretch_low_pct, p.stretch_high_pct);
   buildCodeLut(fast_, stats_.stretch, code_lut_);
-  for (int i = 0; i < n; ++i) applyCodeLut(codes_[i], code_lut_, out[i]);
+  for (int i = 0; i < n; ++i) fast_.map(i, in[i], code_lut_, out[i]);
 }
 
 void StereoEnhancer::runHomomorphicReference(const cv::Mat* in, cv::Mat* out, int n) {

@@ -60,7 +60,7 @@ class StereoEnhancer {
   EnhanceStats stats_;
   std::vector<uint32_t> hist_;
   std::vector<uint8_t> code_lut_;
-  cv::Mat codes_[2], homo8_[2];
+  cv::Mat homo8_[2];
 };
 
 /// The literal single-image pipeline of the paper, for tests and evaluation:

@@ -85,15 +85,4 @@ void buildCodeLut(const FastHomomorphic& f, const Stretch& s, std::vector<uint8_
   }
 }
 
-void applyCodeLut(const cv::Mat& codes, const std::vector<uint8_t>& lut, cv::Mat& out8) {
-  CV_Assert(codes.type() == CV_16UC1 && lut.size() == static_cast<size_t>(FastHomomorphic::kCodes));
-  out8.create(codes.size(), CV_8UC1);
-  const uint8_t* t = lut.data();
-  for (int y = 0; y < codes.rows; ++y) {
-    const uint16_t* in = codes.ptr<uint16_t>(y);
-    uint8_t* o = out8.ptr<uint8_t>(y);
-    for (int x = 0; x < codes.cols; ++x) o[x] = t[in[x]];
-  }
-}
-
 }  // namespace lmsckf::enhance

@@ -29,10 +29,9 @@ Stretch percentileStretch(const std::vector<cv::Mat>& g, double low_pct, double 
 cv::Mat applyStretch(const cv::Mat& g, const Stretch& s);
 
 /// Fast path: percentiles from the pooled code histogram, then one table
-/// code -> 8 bit shared by both images.
+/// code -> 8 bit shared by both images (FastHomomorphic::map applies it).
 Stretch stretchFromCodes(const std::vector<uint32_t>& histogram, const FastHomomorphic& f, double low_pct,
                          double high_pct);
 void buildCodeLut(const FastHomomorphic& f, const Stretch& s, std::vector<uint8_t>& lut);
-void applyCodeLut(const cv::Mat& codes, const std::vector<uint8_t>& lut, cv::Mat& out8);
 
 }  // namespace lmsckf::enhance

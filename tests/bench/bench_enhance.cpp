@@ -1,0 +1,108 @@
+// Timing of the enhancement paths on real 752x480 EuRoC V1_01 stereo pairs
+// (bundled excerpt), darkened as in docs/enhance.md. Run on one core:
+//   taskset -c 0 build/bin/bench_enhance --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Compare every path with ClaheOnlyPair/OpenCvClahePair of the same run: the
+// machine is shared, absolute times move with the load, ratios much less.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "common/test_paths.h"
+#include "enhance/stereo_enhancer.h"
+
+using namespace lmsckf;
+using namespace lmsckf::enhance;
+
+namespace {
+
+cv::Mat loadFrame(int cam) {
+  const std::filesystem::path dir = std::filesystem::path(test::testDataDir()) / "euroc_v101_excerpt" / "mav0" /
+                                    ("cam" + std::to_string(cam)) / "data";
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return cv::imread(files.at(0).string(), cv::IMREAD_GRAYSCALE);
+}
+
+cv::Mat darken(const cv::Mat& img, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.5);
+  cv::Mat out(img.size(), CV_8UC1);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x)
+      out.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(0.15 * img.at<uint8_t>(y, x) + n(rng));
+  return out;
+}
+
+const StereoImages& pair(bool dark) {
+  static const StereoImages bright = [] {
+    StereoImages p;
+    p.cam0 = loadFrame(0);
+    p.cam1 = loadFrame(1);
+    return p;
+  }();
+  static const StereoImages dark_pair = [] {
+    StereoImages p;
+    p.cam0 = darken(bright.cam0, 1);
+    p.cam1 = darken(bright.cam1, 2);
+    return p;
+  }();
+  return dark ? dark_pair : bright;
+}
+
+void runMode(benchmark::State& state, Mode mode, bool dark) {
+  EnhanceConfig cfg;
+  cfg.mode = mode;
+  StereoEnhancer e(cfg);
+  const StereoImages& in = pair(dark);
+  for (auto _ : state) {
+    StereoImages out = e.process(in);
+    benchmark::DoNotOptimize(out.cam0.data);
+  }
+  state.SetLabel(std::string(toString(e.lastStats().applied)) + (dark ? ", dark pair" : ", bright pair"));
+}
+
+void ReferencePair(benchmark::State& s) {
+  runMode(s, Mode::kReference, true);
+}
+void FastCombinedPair(benchmark::State& s) {
+  runMode(s, Mode::kCombined, true);
+}
+void FastHomomorphicPair(benchmark::State& s) {
+  runMode(s, Mode::kHomomorphic, true);
+}
+void ClaheOnlyPair(benchmark::State& s) {
+  runMode(s, Mode::kClahe, true);
+}
+void AutoOnBrightPair(benchmark::State& s) {
+  runMode(s, Mode::kAuto, false);
+}
+void AutoOnDarkPair(benchmark::State& s) {
+  runMode(s, Mode::kAuto, true);
+}
+
+void OpenCvClahePair(benchmark::State& state) {
+  cv::Ptr<cv::CLAHE> clahe = cv::createCLAHE(4.0, cv::Size(8, 8));
+  const StereoImages& in = pair(true);
+  cv::Mat o0, o1;
+  for (auto _ : state) {
+    clahe->apply(in.cam0, o0);
+    clahe->apply(in.cam1, o1);
+    benchmark::DoNotOptimize(o1.data);
+  }
+}
+
+}  // namespace
+
+BENCHMARK(ReferencePair)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(FastCombinedPair)->Unit(benchmark::kMillisecond);
+BENCHMARK(FastHomomorphicPair)->Unit(benchmark::kMillisecond);
+BENCHMARK(ClaheOnlyPair)->Unit(benchmark::kMillisecond);
+BENCHMARK(OpenCvClahePair)->Unit(benchmark::kMillisecond);
+BENCHMARK(AutoOnBrightPair)->Unit(benchmark::kMillisecond);
+BENCHMARK(AutoOnDarkPair)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
