@@ -266,7 +266,10 @@ GenerateSummary generate(const SynthConfig& cfg, const std::string& out_dir, con
   std::mutex mu;
   size_t done = 0;
   std::string error;
-  const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, cfg.png_compression};
+  // Huffman-only deflate: sensor noise defeats LZ matching anyway, and it is
+  // several times faster than the default strategy for the same size.
+  const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, cfg.png_compression, cv::IMWRITE_PNG_STRATEGY,
+                                cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY};
   auto worker = [&]() {
     try {
       for (size_t k = next++; k < n; k = next++) {

@@ -23,9 +23,10 @@ namespace lmsckf::synth {
 
 struct CameraRays {
   int width = 0, height = 0;
-  std::vector<Eigen::Vector3f> bearing_C;  ///< unit ray of each pixel centre, row-major
-  std::vector<float> spread_rad;           ///< angular size of the pixel
-  std::vector<float> vignette;             ///< cos(theta)^power
+  std::vector<Eigen::Vector3f> bearing_C;         ///< unit ray of each pixel centre, row-major
+  std::vector<float> spread_rad;                  ///< angular size of the pixel
+  std::vector<float> vignette;                    ///< cos(theta)^power
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;  ///< span of x/z and y/z over all rays (frustum)
   static CameraRays build(const CameraModel& cam, double vignetting_power);
 };
 
@@ -50,7 +51,8 @@ class Renderer {
   void render(const CameraRays& rays, const Eigen::Isometry3d& T_W_C, float scale, cv::Mat& out, int row_begin,
               int row_end, bool accumulate = false, float weight = 1.0f) const;
   /// Radiance of one ray (no vignetting), 0 for a miss.
-  float shade(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W, double spread_rad) const;
+  float shade(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W, double spread_rad,
+              const std::vector<int>* candidates = nullptr) const;
 
  private:
   const Scene* scene_;

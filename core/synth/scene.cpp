@@ -154,7 +154,25 @@ Scene Scene::build(const std::vector<Eigen::Vector3d>& path_W, const SceneConfig
       sc.lights_.push_back(l);
     }
   }
+  sc.finalizeGeometry();
   return sc;
+}
+
+void Scene::finalizeGeometry() {
+  geom_.clear();
+  for (const SceneBox& b : objects_) {
+    geom_.push_back({static_cast<float>(b.center.x()), static_cast<float>(b.center.y()),
+                     static_cast<float>(b.center.z()), static_cast<float>(b.radius * 1.0001 + 1e-4),
+                     static_cast<float>((b.radius * 1.0001 + 1e-4) * (b.radius * 1.0001 + 1e-4)),
+                     static_cast<float>(b.cos_yaw), static_cast<float>(b.sin_yaw),
+                     static_cast<float>(b.half.x() + 1e-5), static_cast<float>(b.half.y() + 1e-5),
+                     static_cast<float>(b.half.z() + 1e-5)});
+  }
+  light_geom_.clear();
+  for (const PointLight& l : lights_) {
+    light_geom_.push_back({static_cast<float>(l.p_W.x()), static_cast<float>(l.p_W.y()), static_cast<float>(l.p_W.z()),
+                           static_cast<float>(l.intensity), static_cast<float>(1.0 / (l.falloff_m * l.falloff_m))});
+  }
 }
 
 double Scene::minClearance(const std::vector<Eigen::Vector3d>& path_W) const {
@@ -164,7 +182,25 @@ double Scene::minClearance(const std::vector<Eigen::Vector3d>& path_W) const {
   return best;
 }
 
-bool Scene::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, SceneHit& hit) const {
+std::vector<int> Scene::objectsInFrustum(const Eigen::Matrix3d& R_W_C, const Eigen::Vector3d& p_W_C, double x_lo,
+                                         double x_hi, double y_lo, double y_hi) const {
+  // Inward normals of the four side planes through the optical centre.
+  const Eigen::Vector3d planes[4] = {
+      Eigen::Vector3d(1.0, 0.0, -x_lo).normalized(), Eigen::Vector3d(-1.0, 0.0, x_hi).normalized(),
+      Eigen::Vector3d(0.0, 1.0, -y_lo).normalized(), Eigen::Vector3d(0.0, -1.0, y_hi).normalized()};
+  std::vector<int> out;
+  for (size_t i = 0; i < objects_.size(); ++i) {
+    const Eigen::Vector3d c = R_W_C.transpose() * (objects_[i].center - p_W_C);
+    const double r = objects_[i].radius + 0.01;
+    bool inside = c.z() > -r;
+    for (int k = 0; k < 4 && inside; ++k) inside = planes[k].dot(c) > -r;
+    if (inside) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+bool Scene::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, SceneHit& hit,
+                      const std::vector<int>* candidates) const {
   double best = std::numeric_limits<double>::infinity();
   int best_axis = -1;
   bool best_neg = false;  // local face on the negative side
@@ -179,30 +215,54 @@ bool Scene::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, SceneH
       if (t > 1e-6 && t < best) best = t, best_axis = a, best_neg = d(a) < 0.0, best_box = &room_;
     }
   }
-  // Objects: entry face of the slab test in box coordinates.
-  for (const SceneBox& b : objects_) {
-    // Bounding-sphere rejection first (most rays miss most boxes).
-    const Eigen::Vector3d oc = b.center - o;
-    const double tca = oc.dot(d);
-    if (tca + b.radius < 0.0 || tca - b.radius > best || oc.squaredNorm() - tca * tca > b.radius * b.radius) continue;
-    const double c = b.cos_yaw, s = b.sin_yaw;
-    const Eigen::Vector3d q = toLocal(c, s, -oc), dl = toLocal(c, s, d);
-    double tn = -std::numeric_limits<double>::infinity(), tf = std::numeric_limits<double>::infinity();
-    int axis = -1;
-    bool miss = false;
-    for (int a = 0; a < 3 && !miss; ++a) {
-      if (std::abs(dl(a)) < 1e-12) {
-        if (std::abs(q(a)) > b.half(a)) miss = true;
-        continue;
+  // Objects: slab test in box coordinates, searched in single precision over
+  // the compact copies; the winner's entry distance is recomputed in double.
+  {
+    const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
+    const float dx = static_cast<float>(d.x()), dy = static_cast<float>(d.y()), dz = static_cast<float>(d.z());
+    float best_f = static_cast<float>(std::min(best, 1e30));
+    int best_i = -1;
+    const size_t count = candidates ? candidates->size() : geom_.size();
+    for (size_t j = 0; j < count; ++j) {
+      const size_t i = candidates ? static_cast<size_t>((*candidates)[j]) : j;
+      const BoxGeom& g = geom_[i];
+      const float ocx = g.cx - ox, ocy = g.cy - oy, ocz = g.cz - oz;
+      const float tca = ocx * dx + ocy * dy + ocz * dz;
+      if (tca + g.r < 0.0f || tca - g.r > best_f) continue;
+      if (ocx * ocx + ocy * ocy + ocz * ocz - tca * tca > g.r2) continue;
+      // Ray in box coordinates (q = -oc rotated by -yaw).
+      const float q[3] = {-(g.c * ocx + g.s * ocy), -(-g.s * ocx + g.c * ocy), -ocz};
+      const float dl[3] = {g.c * dx + g.s * dy, -g.s * dx + g.c * dy, dz};
+      const float h[3] = {g.hx, g.hy, g.hz};
+      float tn = -1e30f, tf = 1e30f;
+      bool miss = false;
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(dl[a]) < 1e-12f) {
+          if (std::abs(q[a]) > h[a]) miss = true;
+          continue;
+        }
+        const float inv = 1.0f / dl[a];
+        float t1 = (-h[a] - q[a]) * inv, t2 = (h[a] - q[a]) * inv;
+        if (t1 > t2) std::swap(t1, t2);
+        tn = std::max(tn, t1);
+        tf = std::min(tf, t2);
       }
-      double t1 = (-b.half(a) - q(a)) / dl(a), t2 = (b.half(a) - q(a)) / dl(a);
-      if (t1 > t2) std::swap(t1, t2);
-      if (t1 > tn) tn = t1, axis = a;
-      tf = std::min(tf, t2);
-      if (tn > tf) miss = true;
+      if (miss || tn > tf || tn <= 1e-6f || tn >= best_f) continue;
+      best_f = tn, best_i = static_cast<int>(i);
     }
-    if (miss || axis < 0 || tn <= 1e-6 || tn >= best) continue;
-    best = tn, best_axis = axis, best_neg = dl(axis) > 0.0, best_box = &b;
+    if (best_i >= 0) {
+      // Exact entry (double) for the chosen box: the largest slab entry.
+      const SceneBox& b = objects_[best_i];
+      const Eigen::Vector3d q = toLocal(b.cos_yaw, b.sin_yaw, o - b.center), dl = toLocal(b.cos_yaw, b.sin_yaw, d);
+      double tn = -std::numeric_limits<double>::infinity();
+      int axis = -1;
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(dl(a)) < 1e-12) continue;
+        const double t1 = std::min((-b.half(a) - q(a)) / dl(a), (b.half(a) - q(a)) / dl(a));
+        if (t1 > tn) tn = t1, axis = a;
+      }
+      if (axis >= 0 && tn > 1e-6 && tn < best) best = tn, best_axis = axis, best_neg = dl(axis) > 0.0, best_box = &b;
+    }
   }
   // Markers (spheres).
   const MarkerSphere* best_marker = nullptr;
@@ -241,13 +301,15 @@ bool Scene::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, SceneH
 }
 
 double Scene::irradiance(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const {
-  double e = ambient_;
-  for (const PointLight& l : lights_) {
-    const Eigen::Vector3d dv = l.p_W - p;
-    const double d2 = dv.squaredNorm();
-    const double cosang = n.dot(dv) / std::sqrt(d2);
-    if (cosang <= 0.0) continue;
-    e += l.intensity * cosang / (1.0 + d2 / (l.falloff_m * l.falloff_m));
+  const float px = static_cast<float>(p.x()), py = static_cast<float>(p.y()), pz = static_cast<float>(p.z());
+  const float nx = static_cast<float>(n.x()), ny = static_cast<float>(n.y()), nz = static_cast<float>(n.z());
+  float e = static_cast<float>(ambient_);
+  for (const LightGeom& l : light_geom_) {
+    const float dx = l.x - px, dy = l.y - py, dz = l.z - pz;
+    const float nd = nx * dx + ny * dy + nz * dz;
+    if (nd <= 0.0f) continue;
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    e += l.intensity * nd / (std::sqrt(d2) * (1.0f + d2 * l.inv_falloff2));
   }
   return e;
 }

@@ -70,7 +70,14 @@ class Scene {
                      uint64_t seed);
 
   /// Nearest hit along o + t d (d unit), t > 1e-6. False if nothing is hit.
-  bool intersect(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W, SceneHit& hit) const;
+  /// `candidates` (optional) restricts the objects searched to those indices
+  /// (frustum culling by the renderer); markers and the room are always searched.
+  bool intersect(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W, SceneHit& hit,
+                 const std::vector<int>* candidates = nullptr) const;
+  /// Indices of the objects whose bounding sphere touches the view frustum of
+  /// a camera at T_W_C whose rays span x/z in [x_lo, x_hi], y/z in [y_lo, y_hi].
+  std::vector<int> objectsInFrustum(const Eigen::Matrix3d& R_W_C, const Eigen::Vector3d& p_W_C, double x_lo,
+                                    double x_hi, double y_lo, double y_hi) const;
   /// Irradiance (relative units) arriving at a surface point with normal n.
   double irradiance(const Eigen::Vector3d& p_W, const Eigen::Vector3d& n_W) const;
 
@@ -83,8 +90,18 @@ class Scene {
   double minClearance(const std::vector<Eigen::Vector3d>& path_W) const;
 
  private:
+  /// Compact single-precision copies for the per-pixel search (cache-friendly).
+  struct BoxGeom {
+    float cx, cy, cz, r, r2, c, s, hx, hy, hz;
+  };
+  struct LightGeom {
+    float x, y, z, intensity, inv_falloff2;
+  };
+  void finalizeGeometry();
   SceneBox room_;
   std::vector<SceneBox> objects_;
+  std::vector<BoxGeom> geom_;
+  std::vector<LightGeom> light_geom_;
   std::vector<MarkerSphere> markers_;
   std::vector<PointLight> lights_;
   double ambient_ = 0.35;
