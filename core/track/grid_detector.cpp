@@ -42,7 +42,8 @@ class DistanceGrid {
 }  // namespace
 
 std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv::Point2f>& existing,
-                                      const TrackerConfig& cfg, int* candidates) {
+                                      const TrackerConfig& cfg, int* candidates,
+                                      const std::vector<cv::Point2f>& blocked) {
   const GridLayout grid(image.cols, image.rows, cfg.grid_rows, cfg.grid_cols);
   std::vector<int> count(size_t(grid.cells()), 0);
   DistanceGrid dist(image.cols, image.rows, cfg.min_distance_px);
@@ -50,6 +51,7 @@ std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv
     ++count[size_t(grid.cellOf(p))];
     dist.add(p);
   }
+  for (const cv::Point2f& p : blocked) dist.add(p);
   int total = int(existing.size());
   int inspected = 0;
   std::vector<cv::Point2f> out;

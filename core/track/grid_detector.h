@@ -28,7 +28,11 @@ struct GridLayout {
 
 /// Returns the new corners (strongest first within each cell). `candidates`
 /// (optional) receives the number of FAST corners inspected in needy cells.
+/// `blocked` are positions where recent candidates failed (no stereo match):
+/// they keep min_distance_px like live tracks, so the same corner is not
+/// detected and rejected again every frame.
 std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv::Point2f>& existing,
-                                      const TrackerConfig& config, int* candidates = nullptr);
+                                      const TrackerConfig& config, int* candidates = nullptr,
+                                      const std::vector<cv::Point2f>& blocked = {});
 
 }  // namespace lmsckf::track

@@ -15,6 +15,13 @@ namespace lmsckf::track {
 
 namespace {
 
+double msSince(std::chrono::steady_clock::time_point& t) {
+  const auto now = std::chrono::steady_clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return -1.0;
   const auto mid = v.begin() + long(v.size() / 2);
@@ -79,6 +86,7 @@ void StereoTracker::reset() {
   has_prev_ = false;
   tracks_.clear();
   prev_pyr0_.clear();
+  blocked_.clear();
 }
 
 void StereoTracker::checkImage(const cv::Mat& img, const CameraModel& model, const char* which, int64_t t_ns) const {
@@ -248,7 +256,13 @@ void StereoTracker::pruneAndExpire(std::vector<Track>& tracks) {
 void StereoTracker::addNewFeatures(const cv::Mat& cam0, std::vector<Track>& tracks) {
   std::vector<cv::Point2f> existing(tracks.size());
   for (size_t i = 0; i < tracks.size(); ++i) existing[i] = tracks[i].uv0;
-  const std::vector<cv::Point2f> pts = detectInGrid(cam0, existing, config_);
+  std::vector<cv::Point2f> blocked;
+  blocked_.erase(
+      std::remove_if(blocked_.begin(), blocked_.end(),
+                     [&](const auto& b) { return b.second + uint64_t(config_.detect_block_frames) <= frame_index_; }),
+      blocked_.end());
+  for (const auto& b : blocked_) blocked.push_back(b.first);
+  const std::vector<cv::Point2f> pts = detectInGrid(cam0, existing, config_, nullptr, blocked);
   stats_.detected = int(pts.size());
   for (const cv::Point2f& p : pts) {
     Track t;
@@ -361,6 +375,9 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
   stats_.stereo_matched = int(epi.size());
   stats_.stereo_epipolar_px_median = median(epi);
 
+  if (config_.detect_block_frames > 0)
+    for (const Track& t : tracks)
+      if (t.id == 0 && !t.has_cam1) blocked_.emplace_back(t.uv0, frame_index_);
   if (config_.require_stereo_for_new) {
     tracks.erase(std::remove_if(tracks.begin(), tracks.end(), [](const Track& t) { return t.id == 0 && !t.has_cam1; }),
                  tracks.end());
@@ -383,6 +400,8 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
 
   buildPyramid(images.cam0, pyr0_, true);                 // source of temporal (next frame), stereo and backward KLT
   if (has_cam1) buildPyramid(images.cam1, pyr1_, false);  // only ever a KLT target
+  auto t_phase = std::chrono::steady_clock::now();
+  stats_.time_pyramid_ms = std::chrono::duration<double, std::milli>(t_phase - t_start).count();
 
   std::vector<Track> tracks;
   if (has_prev_) {
@@ -392,8 +411,11 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
     stats_.prior_used = false;
   }
   pruneAndExpire(tracks);
+  stats_.time_temporal_ms = msSince(t_phase);
   addNewFeatures(images.cam0, tracks);
+  stats_.time_detect_ms = msSince(t_phase);
   matchStereo(tracks, tracks_, has_cam1);
+  stats_.time_stereo_ms = msSince(t_phase);
   int fresh = 0;
   for (Track& t : tracks)
     if (t.id == 0) {

@@ -94,6 +94,8 @@ class StereoTracker {
   std::vector<Track> tracks_;
   uint64_t next_id_ = 1;
   uint64_t frame_index_ = 0;
+  /// Spots of recent candidates without a stereo match, with the frame index.
+  std::vector<std::pair<cv::Point2f, uint64_t>> blocked_;
 
   // Scratch reused across frames (no reallocation in steady state).
   std::vector<cv::Mat> pyr0_, pyr1_;

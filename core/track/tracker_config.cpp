@@ -14,6 +14,7 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("fast_threshold", c.fast_threshold, 1, 254);
   n.readInRange("min_distance_px", c.min_distance_px, 0.0, 500.0);
   n.readInRange("detect_border_px", c.detect_border_px, 3, 200);
+  n.readInRange("detect_block_frames", c.detect_block_frames, 0, 1000);
   n.readInRange("klt_window_px", c.klt_window_px, 5, 101);
   n.readInRange("pyramid_levels", c.pyramid_levels, 0, 8);
   n.readInRange("klt_max_iterations", c.klt_max_iterations, 1, 1000);

@@ -44,6 +44,8 @@ struct TrackerStats {
   int features_out = 0;
   int features_out_stereo = 0;
   double time_ms = 0.0;  ///< wall time of track()
+  // Wall time per phase (ms): pyramids, temporal KLT + checks, detection, stereo.
+  double time_pyramid_ms = 0.0, time_temporal_ms = 0.0, time_detect_ms = 0.0, time_stereo_ms = 0.0;
 
   /// CSV header / row (tools, tests).
   static std::string csvHeader();

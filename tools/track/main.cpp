@@ -16,6 +16,9 @@
 #include "dataset/euroc_dataset.h"
 #include "track/stereo_tracker.h"
 #include "track_drawing.h"
+#ifdef LMSCKF_TRACK_WITH_SYNTH
+#include "synth_truth.h"
+#endif
 #ifdef LMSCKF_TRACK_WITH_ENHANCER
 #include "enhance/enhance_config.h"
 #include "enhance/stereo_enhancer.h"
@@ -33,6 +36,9 @@ void usage() {
                "  --frames DIR       write PNGs with the tracks drawn (every --frames-every frame, default 1)\n"
                "  --max-frames N     stop after N stereo frames\n"
                "  --no-imu           ignore the IMU (tracking without the gyro prior)\n"
+               "  --synth-truth FILE the SynthConfig YAML that made a lmsckf_synth DATASET: check every track\n"
+               "                     against the true geometry (reprojection > --truth-px, default 2)\n"
+               "  --truth-out FILE   per-frame truth statistics (CSV)\n"
                "(--video is not supported: this OpenCV build is used without videoio; use --frames)\n";
 }
 
@@ -46,7 +52,8 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dataset, config_file, enhance_file, out_file, frames_dir;
+  std::string dataset, config_file, enhance_file, out_file, frames_dir, truth_file, truth_out;
+  double truth_px = 2.0;
   long max_frames = -1, frames_every = 1;
   bool use_imu = true;
   for (int i = 1; i < argc; ++i) {
@@ -74,6 +81,12 @@ int main(int argc, char** argv) {
       max_frames = std::stol(value());
     else if (a == "--no-imu")
       use_imu = false;
+    else if (a == "--synth-truth")
+      truth_file = value();
+    else if (a == "--truth-out")
+      truth_out = value();
+    else if (a == "--truth-px")
+      truth_px = std::stod(value());
     else if (a == "--video") {
       std::cerr << "lmsckf_track: --video is not supported in this build (no OpenCV videoio); use --frames DIR\n";
       return 2;
@@ -107,6 +120,27 @@ int main(int argc, char** argv) {
       return 2;
     }
 #endif
+#ifdef LMSCKF_TRACK_WITH_SYNTH
+    std::unique_ptr<lmsckf::track::SynthTruthChecker> truth;
+    std::ofstream truth_csv;
+    if (!truth_file.empty()) {
+      truth = std::make_unique<lmsckf::track::SynthTruthChecker>(
+          lmsckf::synth::SynthConfig::fromYaml(lmsckf::ConfigNode::loadFile(truth_file)), truth_px);
+      if (!truth_out.empty()) {
+        truth_csv.open(truth_out);
+        if (!truth_csv) throw lmsckf::InputError(truth_out, "cannot open for writing");
+        truth_csv << "t_ns,light,observations,bad_cam0,stereo,bad_cam1,stereo_matched\n";
+      }
+    }
+    long t_obs = 0, t_bad0 = 0, t_st = 0, t_bad1 = 0;
+    int min_stereo_lit = 1 << 30;
+    std::vector<double> dark_stereo;
+#else
+    if (!truth_file.empty()) {
+      std::cerr << "lmsckf_track: --synth-truth: this build has no core/synth\n";
+      return 2;
+    }
+#endif
     if (!frames_dir.empty()) std::filesystem::create_directories(frames_dir);
     std::ofstream out(out_file);
     if (!out) throw lmsckf::InputError(out_file, "cannot open for writing");
@@ -135,6 +169,20 @@ int main(int argc, char** argv) {
       epi.push_back(s.stereo_epipolar_px_median);
       pred.push_back(s.prediction_error_px_median);
       no_prior += (s.frame_index > 0 && !s.prior_used);
+#ifdef LMSCKF_TRACK_WITH_SYNTH
+      if (truth) {
+        const lmsckf::track::TruthFrameStats ts = truth->check(ff);
+        t_obs += ts.observations;
+        t_bad0 += ts.bad_cam0;
+        t_st += ts.stereo;
+        t_bad1 += ts.bad_cam1;
+        if (s.frame_index > 0 && ts.light >= 0.05) min_stereo_lit = std::min(min_stereo_lit, s.stereo_matched);
+        if (ts.light < 0.3) dark_stereo.push_back(s.stereo_matched);
+        if (truth_csv.is_open())
+          truth_csv << s.t_ns << ',' << ts.light << ',' << ts.observations << ',' << ts.bad_cam0 << ',' << ts.stereo
+                    << ',' << ts.bad_cam1 << ',' << s.stereo_matched << "\n";
+      }
+#endif
       mono += !s.has_cam1;
       if (!frames_dir.empty() && frames % frames_every == 0) {
         char cap[200];
@@ -152,6 +200,14 @@ int main(int argc, char** argv) {
               << median(n_stereo) << ", stereo epipolar error " << median(epi) << " px, gyro-prediction error "
               << median(pred) << " px, time " << median(t_ms) << " ms; frames without prior " << no_prior
               << ", without cam1 " << mono << "\nstats: " << out_file << "\n";
+#ifdef LMSCKF_TRACK_WITH_SYNTH
+    if (truth)
+      std::cout << "truth: " << t_obs << " tracked cam0 observations, " << t_bad0 << " off by > " << truth_px << " px ("
+                << 100.0 * double(t_bad0) / double(std::max(1L, t_obs)) << " %); " << t_st << " stereo observations, "
+                << t_bad1 << " off in cam1 (" << 100.0 * double(t_bad1) / double(std::max(1L, t_st))
+                << " %); stereo-matched: min " << min_stereo_lit << " over frames with light >= 0.05, median "
+                << median(dark_stereo) << " over " << dark_stereo.size() << " dark frames (light < 0.3)\n";
+#endif
   } catch (const std::exception& e) {
     std::cerr << "lmsckf_track: " << e.what() << "\n";
     return 1;
