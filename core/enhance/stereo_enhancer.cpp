@@ -88,6 +88,8 @@ StereoImages StereoEnhancer::process(const StereoImages& in) {
   StereoImages out;
   out.t_ns = in.t_ns;
   cv::Mat dst[2];
+  if (mode != Mode::kBypass)
+    for (int i = 0; i < n; ++i) dst[i] = outputBuffer(i, in.cam0.size());
   switch (mode) {
     case Mode::kBypass:
       dst[0] = in.cam0;
@@ -114,6 +116,16 @@ StereoImages StereoEnhancer::process(const StereoImages& in) {
   if (n == 2) out.cam1 = dst[1];
   stats_.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+cv::Mat StereoEnhancer::outputBuffer(int i, cv::Size size) {
+  // Reuse the buffer handed out last time once the caller has let go of it
+  // (reference count back to 1): fresh 360 KB allocations cost page faults
+  // that, measured here, took as long as the whole CLAHE.
+  cv::Mat& b = out_pool_[i];
+  if (b.empty() || b.size() != size || b.type() != CV_8UC1 || b.u == nullptr || b.u->refcount != 1)
+    b = cv::Mat(size, CV_8UC1);
+  return b;
 }
 
 cv::Mat StereoEnhancer::processImage(const cv::Mat& mono8) {

@@ -37,8 +37,9 @@ class StereoEnhancer {
 
   /// Enhances cam0 and (when present) cam1. Throws InputError naming the
   /// image for empty images, other types than CV_8UC1, or cam1 of another
-  /// size than cam0. Output images never alias this object's buffers (in
-  /// bypass they are the input images themselves).
+  /// size than cam0. The output images are never overwritten by a later call
+  /// while the caller still holds them (their buffers are reused only once
+  /// released); in bypass they are the input images themselves.
   StereoImages process(const StereoImages& in);
   /// One image (as a pair without cam1).
   cv::Mat processImage(const cv::Mat& mono8);
@@ -52,6 +53,7 @@ class StereoEnhancer {
   void runHomomorphicFast(const cv::Mat* in, cv::Mat* out, int n);
   void runHomomorphicReference(const cv::Mat* in, cv::Mat* out, int n);
   double pooledMean(const cv::Mat* in, int n) const;
+  cv::Mat outputBuffer(int i, cv::Size size);
 
   EnhanceConfig cfg_;
   FastHomomorphic fast_;
@@ -61,6 +63,7 @@ class StereoEnhancer {
   std::vector<uint32_t> hist_;
   std::vector<uint8_t> code_lut_;
   cv::Mat homo8_[2];
+  cv::Mat out_pool_[2];  ///< output buffers, reused when the caller no longer holds them
 };
 
 /// The literal single-image pipeline of the paper, for tests and evaluation:

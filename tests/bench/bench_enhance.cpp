@@ -96,13 +96,27 @@ void OpenCvClahePair(benchmark::State& state) {
   }
 }
 
+double minOf(const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
+
 }  // namespace
 
-BENCHMARK(ReferencePair)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(FastCombinedPair)->Unit(benchmark::kMillisecond);
-BENCHMARK(FastHomomorphicPair)->Unit(benchmark::kMillisecond);
-BENCHMARK(ClaheOnlyPair)->Unit(benchmark::kMillisecond);
-BENCHMARK(OpenCvClahePair)->Unit(benchmark::kMillisecond);
-BENCHMARK(AutoOnBrightPair)->Unit(benchmark::kMillisecond);
-BENCHMARK(AutoOnDarkPair)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+BENCHMARK(ReferencePair)->Unit(benchmark::kMillisecond)->MinTime(1.0)->ComputeStatistics("min", minOf);
+BENCHMARK(FastCombinedPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+BENCHMARK(FastHomomorphicPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+BENCHMARK(ClaheOnlyPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+BENCHMARK(OpenCvClahePair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+BENCHMARK(AutoOnBrightPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+BENCHMARK(AutoOnDarkPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+
+int main(int argc, char** argv) {
+  // One core means one thread: OpenCV's pool would otherwise run part of
+  // cv::CLAHE on other threads, whose CPU time the benchmark does not see.
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -99,6 +99,17 @@ TEST(StereoEnhancer, OutputDoesNotAliasInternalBuffers) {
   EXPECT_EQ(cv::norm(first.cam0, kept, cv::NORM_INF), 0.0);
 }
 
+TEST(StereoEnhancer, ReusesReleasedOutputBuffersButNeverHeldOnes) {
+  StereoEnhancer e(withMode(Mode::kClahe));
+  const StereoImages in = realPair(0);
+  const uint8_t* first = e.process(in).cam0.data;  // released at once
+  const StereoImages held = e.process(in);
+  EXPECT_EQ(held.cam0.data, first);            // the released buffer came back
+  const StereoImages again = e.process(held);  // input = the held previous output
+  EXPECT_NE(again.cam0.data, held.cam0.data);
+  EXPECT_EQ(cv::norm(again.cam0, e.process(held).cam0, cv::NORM_INF), 0.0);
+}
+
 TEST(StereoEnhancer, AutoModeEnhancesOnlyDarkFramesWithHysteresis) {
   EnhanceConfig cfg = withMode(Mode::kAuto);
   cfg.auto_mode.dark_enter_mean = 50;
