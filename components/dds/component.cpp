@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 
@@ -129,6 +130,14 @@ void StatusReporter::setDetail(const std::string& key, const std::string& value)
   details_[key] = value;
 }
 
+void StatusReporter::setReadyCheck(std::function<bool()> check) {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    ready_check_ = std::move(check);
+  }
+  cv_.notify_all();
+}
+
 void StatusReporter::stop() {
   {
     std::lock_guard<std::mutex> lock(m_);
@@ -170,11 +179,30 @@ void StatusReporter::publish(bool alive) {
 }
 
 void StatusReporter::loop() {
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_));
+  Clock::time_point next_periodic = Clock::now() + period;
   std::unique_lock<std::mutex> lock(m_);
   while (!stop_) {
-    cv_.wait_for(lock, std::chrono::duration<double>(period_s_), [&] { return stop_ || dirty_; });
+    const bool polling = state_ == "waiting" && ready_check_;
+    const Clock::time_point wake =
+        polling ? std::min(next_periodic, Clock::now() + std::chrono::milliseconds(50)) : next_periodic;
+    cv_.wait_until(lock, wake, [&] { return stop_ || dirty_; });
     if (stop_) break;
+    if (state_ == "waiting" && ready_check_) {
+      auto check = ready_check_;
+      lock.unlock();
+      const bool ready = check();
+      lock.lock();
+      if (ready && state_ == "waiting") {
+        state_ = "ready";
+        dirty_ = true;
+      }
+    }
+    const bool periodic = Clock::now() >= next_periodic;
+    if (state_ == "starting" || (!dirty_ && !periodic)) continue;  // nothing announced / nothing due
     dirty_ = false;
+    next_periodic = Clock::now() + period;
     lock.unlock();
     publish(true);
     lock.lock();

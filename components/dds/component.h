@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -73,6 +74,10 @@ class StatusReporter {
   void countDrop(uint64_t n = 1) { drops_ += n; }
   void setState(const std::string& state);
   void setDetail(const std::string& key, const std::string& value);
+  /// While the state is "waiting", `check` is polled every 50 ms; once it
+  /// holds (every reader/writer of the data path matched) the state becomes
+  /// "ready". Lossless replay waits for "ready" before publishing anything.
+  void setReadyCheck(std::function<bool()> check);
   void stop();
 
  private:
@@ -88,8 +93,9 @@ class StatusReporter {
   std::condition_variable cv_;
   std::string state_ = "starting";
   std::map<std::string, std::string> details_;
+  std::function<bool()> ready_check_;
   bool stop_ = false;
-  bool dirty_ = true;
+  bool dirty_ = false;  // nothing is published before the first setState()
   std::thread thread_;
 };
 

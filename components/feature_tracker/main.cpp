@@ -1,0 +1,187 @@
+// feature_tracker: stereo images + IMU (+ gyro bias) in, tracked features out.
+// Inputs are put back into timestamp order (dds/ordered_inputs.h) so the
+// tracker sees exactly what lmsckf_run's pipeline gives it: raw IMU samples,
+// then per frame setGyroBias(latest estimate) and track().
+//   images: /cam{0,1}/image_enhanced, or /cam{0,1}/image_raw when the params
+//           file says pipeline.enhance: false (or remap them)
+//   IMU:    /imu0 (raw; the tracker subtracts the bias it is given)
+//   bias:   /lmsckf/gyro_bias when pipeline.bias_correction (--no-bias: ignore)
+//   out:    /lmsckf/features
+// Extra flags: --calib DIR (EuRoC sensor.yaml files; default: embedded EuRoC),
+//              --max-wait-ms N (release a frame without its IMU successor).
+#include <condition_variable>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "dds/cli_helpers.h"
+#include "dds/component.h"
+#include "dds/conversions.h"
+#include "dds/ordered_inputs.h"
+#include "dds/stereo_pairer.h"
+#include "track/stereo_tracker.h"
+
+namespace {
+namespace ldds = lmsckf::dds;
+using lmsckf::StereoImages;
+
+int run(int argc, char** argv) {
+  ldds::blockShutdownSignals();
+  ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "feature_tracker");
+  const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
+  const int max_wait_ms = std::stoi(ldds::takeOption(opt.extra, "--max-wait-ms", "200"));
+  const bool no_bias = ldds::takeFlag(opt.extra, "--no-bias");
+  ldds::rejectUnknown(opt.extra);
+  // The combined parameter file of lmsckf_run (launch_cfg/params/pipeline.yaml):
+  // this component reads and validates its own section only.
+  const lmsckf::ConfigNode root =
+      opt.params_file.empty() ? lmsckf::ConfigNode() : lmsckf::ConfigNode::loadFile(opt.params_file);
+  bool pipeline_enhance = true, pipeline_bias = true;
+  {
+    const lmsckf::ConfigNode p = root.child("pipeline");
+    p.read("enhance", pipeline_enhance);
+    p.read("bias_correction", pipeline_bias);
+    p.finish();
+  }
+  const bool use_bias = pipeline_bias && !no_bias;
+  lmsckf::track::StereoTracker tracker(ldds::calibrationFrom(calib_dir),
+                                       lmsckf::track::TrackerConfig::fromYaml(root.child("tracker")));
+
+  ldds::Participant participant(opt.dds);
+  ldds::StatusReporter status(participant, opt);
+  ldds::Writer<lmsckf_msgs::msg::TrackedFeatures> out(participant, opt.topic(ldds::topic::kFeatures),
+                                                      opt.sensorQos(20));
+
+  using Inputs = ldds::OrderedInputs<StereoImages>;
+  Inputs::Options io;
+  io.wait_for_bias = use_bias;
+  io.max_wait = std::chrono::milliseconds(max_wait_ms);
+  std::mutex m;
+  std::condition_variable cv;
+  Inputs inputs(io);
+  ldds::StereoPairer pairer;
+  uint64_t bad_input = 0;
+  bool stop = false;
+  auto reject = [&](const std::exception& e) {
+    std::lock_guard<std::mutex> lock(m);
+    ++bad_input;
+    std::cerr << "feature_tracker: dropped: " << e.what() << "\n";
+  };
+
+  auto onImage = [&](int cam, const std::string& topic) {
+    return [&, cam, topic](const sensor_msgs::msg::Image& msg, const ldds::fdds::SampleInfo&) {
+      status.countIn();
+      try {
+        const int64_t t = ldds::fromTimeMsg(msg.header().stamp(), topic);
+        cv::Mat img = ldds::fromImageMsg(msg, topic, cam == 1);
+        std::lock_guard<std::mutex> lock(m);
+        if (auto pair = pairer.push(cam, t, std::move(img))) {
+          if (!inputs.pushFrame(pair->t_ns, std::move(*pair))) status.countDrop();
+          cv.notify_one();
+        }
+      } catch (const lmsckf::InputError& e) {
+        reject(e);
+      }
+    };
+  };
+  const std::string img0 = opt.topic(pipeline_enhance ? ldds::topic::kCam0Enhanced : ldds::topic::kCam0Raw);
+  const std::string img1 = opt.topic(pipeline_enhance ? ldds::topic::kCam1Enhanced : ldds::topic::kCam1Raw);
+  const std::string imu_topic = opt.topic(ldds::topic::kImu);
+  const std::string bias_topic = opt.topic(ldds::topic::kGyroBias);
+  ldds::Reader<sensor_msgs::msg::Image> r0(participant, img0, opt.sensorQos(8), onImage(0, img0));
+  ldds::Reader<sensor_msgs::msg::Image> r1(participant, img1, opt.sensorQos(8), onImage(1, img1));
+  ldds::Reader<sensor_msgs::msg::Imu> ri(participant, imu_topic, opt.sensorQos(400),
+                                         [&](const sensor_msgs::msg::Imu& msg, const ldds::fdds::SampleInfo&) {
+                                           try {
+                                             const auto s = ldds::fromImuMsg(msg, imu_topic);
+                                             std::lock_guard<std::mutex> lock(m);
+                                             if (!inputs.pushImu(s)) status.countDrop();
+                                             cv.notify_one();
+                                           } catch (const lmsckf::InputError& e) {
+                                             reject(e);
+                                           }
+                                         });
+  std::unique_ptr<ldds::Reader<lmsckf_msgs::msg::GyroBias>> rb;
+  if (use_bias) {
+    rb = std::make_unique<ldds::Reader<lmsckf_msgs::msg::GyroBias>>(
+        participant, bias_topic, opt.sensorQos(400),
+        [&](const lmsckf_msgs::msg::GyroBias& msg, const ldds::fdds::SampleInfo&) {
+          try {
+            const auto b = ldds::fromGyroBiasMsg(msg, bias_topic);
+            std::lock_guard<std::mutex> lock(m);
+            inputs.pushBias(b);
+            cv.notify_one();
+          } catch (const lmsckf::InputError& e) {
+            reject(e);
+          }
+        });
+  }
+  status.setReadyCheck([&] {
+    return r0.matched() > 0 && r1.matched() > 0 && ri.matched() > 0 && (!rb || rb->matched() > 0) && out.matched() > 0;
+  });
+  status.setState("waiting");
+  std::cerr << "feature_tracker: " << img0 << " + " << img1 << " + " << imu_topic
+            << (use_bias ? " + " + bias_topic : std::string(" (no bias)")) << " -> " << out.topicName() << " (domain "
+            << opt.dds.domain_id << ")\n";
+
+  std::thread worker([&] {
+    uint64_t frames = 0, forced = 0;
+    for (;;) {
+      Inputs::Event ev;
+      {
+        std::unique_lock<std::mutex> lock(m);
+        for (;;) {
+          if (stop) return;
+          if (inputs.pop(ev)) break;
+          if (auto d = inputs.deadline())
+            cv.wait_until(lock, *d);
+          else
+            cv.wait(lock);
+        }
+      }
+      if (ev.kind == Inputs::Event::Kind::kImu) {
+        tracker.addImu(ev.imu);
+        continue;
+      }
+      try {
+        if (ev.bias) tracker.setGyroBias(*ev.bias);
+        const lmsckf::FeatureFrame f = tracker.track(ev.frame);
+        out.write(ldds::toFeaturesMsg(f, "cam0"));
+        status.countOut();
+        ++frames;
+        forced += ev.forced ? 1 : 0;
+        status.setState("running");
+        const auto& st = tracker.lastStats();
+        status.setDetail("frames", std::to_string(frames));
+        status.setDetail("features", std::to_string(f.features.size()));
+        status.setDetail("prior_used", st.prior_used ? "yes" : "no");
+        status.setDetail("released_by_timeout", std::to_string(forced));
+      } catch (const lmsckf::InputError& e) {
+        std::cerr << "feature_tracker: frame " << ev.t_ns << " rejected: " << e.what() << "\n";
+      }
+      std::lock_guard<std::mutex> lock(m);
+      status.setDetail("order_drops", std::to_string(inputs.drops() + pairer.drops()));
+      status.setDetail("bad_input", std::to_string(bad_input));
+    }
+  });
+  ldds::waitForShutdown();
+  {
+    std::lock_guard<std::mutex> lock(m);
+    stop = true;
+  }
+  cv.notify_all();
+  worker.join();
+  status.stop();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "feature_tracker: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,89 @@
+// gyro_bias_corrector: IMU in; per accepted sample the bias estimate
+// (/lmsckf/gyro_bias, stamped like the estimate) and the bias-compensated
+// sample (/imu0/compensated). Runs lmsckf::bias::GyroBiasCorrector (section
+// `gyro_bias` of the params file) in the listener callback: it costs
+// microseconds per sample and IMU arrives as one ordered stream.
+// Extra flag: --calib DIR (IMU noise from imu0/sensor.yaml; default: embedded EuRoC).
+#include <iostream>
+#include <mutex>
+
+#include "bias/gyro_bias_corrector.h"
+#include "dds/cli_helpers.h"
+#include "dds/component.h"
+#include "dds/conversions.h"
+
+namespace {
+namespace ldds = lmsckf::dds;
+
+int run(int argc, char** argv) {
+  ldds::blockShutdownSignals();
+  ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "gyro_bias_corrector");
+  const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
+  ldds::rejectUnknown(opt.extra);
+  // The combined parameter file of lmsckf_run (launch_cfg/params/pipeline.yaml):
+  // this component reads and validates its own section only.
+  const lmsckf::ConfigNode root =
+      opt.params_file.empty() ? lmsckf::ConfigNode() : lmsckf::ConfigNode::loadFile(opt.params_file);
+  lmsckf::bias::GyroBiasCorrector corrector(lmsckf::bias::GyroBiasConfig::fromYaml(root.child("gyro_bias")),
+                                            ldds::calibrationFrom(calib_dir).imu);
+
+  ldds::Participant participant(opt.dds);
+  ldds::StatusReporter status(participant, opt);
+  ldds::Writer<lmsckf_msgs::msg::GyroBias> out_bias(participant, opt.topic(ldds::topic::kGyroBias), opt.sensorQos(400));
+  ldds::Writer<sensor_msgs::msg::Imu> out_imu(participant, opt.topic(ldds::topic::kImuCompensated), opt.sensorQos(400));
+  std::mutex m;
+  uint64_t dropped = 0, tick = 0;
+  const std::string imu_topic = opt.topic(ldds::topic::kImu);
+  ldds::Reader<sensor_msgs::msg::Imu> reader(
+      participant, imu_topic, opt.sensorQos(400), [&](const sensor_msgs::msg::Imu& msg, const ldds::fdds::SampleInfo&) {
+        status.countIn();
+        std::lock_guard<std::mutex> lock(m);
+        lmsckf::ImuSample s;
+        try {
+          s = ldds::fromImuMsg(msg, imu_topic);
+        } catch (const lmsckf::InputError& e) {
+          ++dropped;
+          status.countDrop();
+          std::cerr << "gyro_bias_corrector: dropped: " << e.what() << "\n";
+          return;
+        }
+        const auto r = corrector.addImu(s);
+        if (r == lmsckf::bias::SampleResult::kDroppedOutOfOrder || r == lmsckf::bias::SampleResult::kDroppedNonFinite) {
+          ++dropped;
+          status.countDrop();
+          std::cerr << "gyro_bias_corrector: " << corrector.lastWarning() << "\n";
+          return;
+        }
+        out_bias.write(ldds::toGyroBiasMsg(corrector.estimate(), "imu0"));
+        out_imu.write(ldds::toImuMsg(corrector.compensate(s), "imu0"));
+        status.countOut();
+        status.setState(!corrector.initialized()     ? "initializing"
+                        : corrector.estimate().valid ? "valid"
+                                                     : "converging");
+        if (tick++ % 200 == 0) {
+          const auto& b = corrector.estimate().bias_radps;
+          status.setDetail("bias_radps",
+                           std::to_string(b.x()) + " " + std::to_string(b.y()) + " " + std::to_string(b.z()));
+          status.setDetail("static_duty", std::to_string(corrector.counters().staticDutyCycle()));
+          status.setDetail("dropped", std::to_string(dropped));
+        }
+      });
+  status.setReadyCheck([&] { return reader.matched() > 0 && out_bias.matched() > 0; });
+  status.setState("waiting");
+  std::cerr << "gyro_bias_corrector: " << imu_topic << " -> " << out_bias.topicName() << " + " << out_imu.topicName()
+            << " (domain " << opt.dds.domain_id << ")\n";
+  ldds::waitForShutdown();
+  status.stop();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "gyro_bias_corrector: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,196 @@
+// msckf_backend: features + IMU (+ gyro bias) in, odometry out.
+// Inputs are put back into timestamp order (dds/ordered_inputs.h) so the
+// estimator sees what lmsckf_run's pipeline gives it: raw IMU samples, then
+// per frame addGyroBias(latest estimate) and addFeatures().
+//   in:  /lmsckf/features, /imu0, /lmsckf/gyro_bias (when pipeline.bias_correction)
+//   out: /lmsckf/odometry (nav_msgs/Odometry, camera rate, reliable +
+//        transient-local so late planners get the latest pose),
+//        /lmsckf/odometry_imu (IMU rate, with --imu-rate),
+//        /lmsckf/frame_ack (one per processed frame: lossless replay pacing)
+// Extra flags: --calib DIR, --max-wait-ms N, --no-bias, --imu-rate.
+#include <condition_variable>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "dds/cli_helpers.h"
+#include "dds/component.h"
+#include "dds/conversions.h"
+#include "dds/ordered_inputs.h"
+#include "msckf/estimator.h"
+
+namespace {
+namespace ldds = lmsckf::dds;
+
+int run(int argc, char** argv) {
+  ldds::blockShutdownSignals();
+  ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "msckf_backend");
+  const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
+  const int max_wait_ms = std::stoi(ldds::takeOption(opt.extra, "--max-wait-ms", "200"));
+  const bool no_bias = ldds::takeFlag(opt.extra, "--no-bias");
+  const bool imu_rate = ldds::takeFlag(opt.extra, "--imu-rate");
+  ldds::rejectUnknown(opt.extra);
+  // The combined parameter file of lmsckf_run (launch_cfg/params/pipeline.yaml):
+  // this component reads and validates its own section only.
+  const lmsckf::ConfigNode root =
+      opt.params_file.empty() ? lmsckf::ConfigNode() : lmsckf::ConfigNode::loadFile(opt.params_file);
+  bool pipeline_enhance = true, pipeline_bias = true;
+  {
+    const lmsckf::ConfigNode p = root.child("pipeline");
+    p.read("enhance", pipeline_enhance);
+    p.read("bias_correction", pipeline_bias);
+    p.finish();
+  }
+  const bool use_bias = pipeline_bias && !no_bias;
+  lmsckf::msckf::Estimator estimator(ldds::calibrationFrom(calib_dir),
+                                     lmsckf::msckf::MsckfConfig::fromYaml(root.child("msckf")));
+
+  ldds::Participant participant(opt.dds);
+  ldds::StatusReporter status(participant, opt);
+  ldds::Writer<nav_msgs::msg::Odometry> out_odom(participant, opt.topic(ldds::topic::kOdometry),
+                                                 ldds::StreamQos::estimate(10));
+  std::unique_ptr<ldds::Writer<nav_msgs::msg::Odometry>> out_odom_imu;
+  if (imu_rate)
+    out_odom_imu = std::make_unique<ldds::Writer<nav_msgs::msg::Odometry>>(
+        participant, opt.topic(ldds::topic::kOdometry + "_imu"), ldds::StreamQos::sensor(false, 10));
+  ldds::Writer<lmsckf_msgs::msg::FrameAck> out_ack(participant, opt.topic(ldds::topic::kFrameAck),
+                                                   ldds::StreamQos::sensor(true, 50));
+
+  using Inputs = ldds::OrderedInputs<lmsckf::FeatureFrame>;
+  Inputs::Options io;
+  io.wait_for_bias = use_bias;
+  io.max_wait = std::chrono::milliseconds(max_wait_ms);
+  std::mutex m;
+  std::condition_variable cv;
+  Inputs inputs(io);
+  uint64_t bad_input = 0;
+  bool stop = false;
+  auto reject = [&](const std::exception& e) {
+    std::lock_guard<std::mutex> lock(m);
+    ++bad_input;
+    std::cerr << "msckf_backend: dropped: " << e.what() << "\n";
+  };
+  const std::string feat_topic = opt.topic(ldds::topic::kFeatures);
+  const std::string imu_topic = opt.topic(ldds::topic::kImu);
+  const std::string bias_topic = opt.topic(ldds::topic::kGyroBias);
+  ldds::Reader<lmsckf_msgs::msg::TrackedFeatures> rf(
+      participant, feat_topic, opt.sensorQos(20),
+      [&](const lmsckf_msgs::msg::TrackedFeatures& msg, const ldds::fdds::SampleInfo&) {
+        status.countIn();
+        try {
+          lmsckf::FeatureFrame f = ldds::fromFeaturesMsg(msg, feat_topic);
+          std::lock_guard<std::mutex> lock(m);
+          const int64_t t = f.t_ns;
+          if (!inputs.pushFrame(t, std::move(f))) status.countDrop();
+          cv.notify_one();
+        } catch (const lmsckf::InputError& e) {
+          reject(e);
+        }
+      });
+  ldds::Reader<sensor_msgs::msg::Imu> ri(participant, imu_topic, opt.sensorQos(400),
+                                         [&](const sensor_msgs::msg::Imu& msg, const ldds::fdds::SampleInfo&) {
+                                           try {
+                                             const auto s = ldds::fromImuMsg(msg, imu_topic);
+                                             std::lock_guard<std::mutex> lock(m);
+                                             if (!inputs.pushImu(s)) status.countDrop();
+                                             cv.notify_one();
+                                           } catch (const lmsckf::InputError& e) {
+                                             reject(e);
+                                           }
+                                         });
+  std::unique_ptr<ldds::Reader<lmsckf_msgs::msg::GyroBias>> rb;
+  if (use_bias) {
+    rb = std::make_unique<ldds::Reader<lmsckf_msgs::msg::GyroBias>>(
+        participant, bias_topic, opt.sensorQos(400),
+        [&](const lmsckf_msgs::msg::GyroBias& msg, const ldds::fdds::SampleInfo&) {
+          try {
+            const auto b = ldds::fromGyroBiasMsg(msg, bias_topic);
+            std::lock_guard<std::mutex> lock(m);
+            inputs.pushBias(b);
+            cv.notify_one();
+          } catch (const lmsckf::InputError& e) {
+            reject(e);
+          }
+        });
+  }
+  status.setReadyCheck([&] { return rf.matched() > 0 && ri.matched() > 0 && (!rb || rb->matched() > 0); });
+  status.setState("waiting");
+  std::cerr << "msckf_backend: " << feat_topic << " + " << imu_topic
+            << (use_bias ? " + " + bias_topic : std::string(" (no bias)")) << " -> " << out_odom.topicName()
+            << " (domain " << opt.dds.domain_id << ")\n";
+
+  std::thread worker([&] {
+    uint64_t forced = 0, odometry = 0;
+    for (;;) {
+      Inputs::Event ev;
+      {
+        std::unique_lock<std::mutex> lock(m);
+        for (;;) {
+          if (stop) return;
+          if (inputs.pop(ev)) break;
+          if (auto d = inputs.deadline())
+            cv.wait_until(lock, *d);
+          else
+            cv.wait(lock);
+        }
+      }
+      if (ev.kind == Inputs::Event::Kind::kImu) {
+        estimator.addImu(ev.imu);
+        if (out_odom_imu) {
+          if (auto p = estimator.imuRatePose()) out_odom_imu->write(ldds::toOdometryMsg(*p, "world", "imu0"));
+        }
+        continue;
+      }
+      if (ev.bias) estimator.addGyroBias(*ev.bias);
+      const auto odom = estimator.addFeatures(ev.frame);
+      if (odom) {
+        out_odom.write(ldds::toOdometryMsg(*odom, "world", "imu0"));
+        ++odometry;
+        status.countOut();
+      }
+      lmsckf_msgs::msg::FrameAck ack;
+      std_msgs::msg::Header h;
+      h.stamp(ldds::toTimeMsg(ev.t_ns));
+      h.frame_id("");
+      ack.header(h);
+      ack.name(opt.name);
+      out_ack.write(ack);
+      forced += ev.forced ? 1 : 0;
+      const auto st = estimator.status();
+      status.setState(st.divergences > 0 && !st.initialized ? "diverged" : st.initialized ? "running" : "initializing");
+      status.setDetail("message", st.message);
+      status.setDetail("frames", std::to_string(st.frames));
+      status.setDetail("odometry", std::to_string(odometry));
+      status.setDetail("window", std::to_string(st.window_size));
+      status.setDetail("divergences", std::to_string(st.divergences));
+      status.setDetail("resets", std::to_string(st.resets));
+      status.setDetail("mean_frame_ms", std::to_string(st.mean_frame_ms));
+      status.setDetail("released_by_timeout", std::to_string(forced));
+      std::lock_guard<std::mutex> lock(m);
+      status.setDetail("order_drops", std::to_string(inputs.drops()));
+      status.setDetail("bad_input", std::to_string(bad_input));
+    }
+  });
+  ldds::waitForShutdown();
+  {
+    std::lock_guard<std::mutex> lock(m);
+    stop = true;
+  }
+  cv.notify_all();
+  worker.join();
+  // Late planners and the listener must get everything that was published.
+  out_odom.waitForAcknowledgments(std::chrono::milliseconds(500));
+  status.stop();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "msckf_backend: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,89 @@
+#include "launch_graph.h"
+
+#include <filesystem>
+#include <set>
+
+#include "common/config.h"
+#include "common/error.h"
+
+namespace lmsckf::launch {
+
+std::string substitute(const std::string& s, const std::map<std::string, std::string>& vars, const std::string& where) {
+  std::string out;
+  size_t i = 0;
+  while (i < s.size()) {
+    const size_t a = s.find("${", i);
+    if (a == std::string::npos) {
+      out += s.substr(i);
+      break;
+    }
+    const size_t b = s.find('}', a);
+    if (b == std::string::npos) throw ConfigError(where + ": unterminated ${ in '" + s + "'");
+    const std::string key = s.substr(a + 2, b - a - 2);
+    const auto it = vars.find(key);
+    if (it == vars.end()) throw ConfigError(where + ": unknown variable ${" + key + "} (set it in vars: or --set)");
+    out += s.substr(i, a - i) + it->second;
+    i = b + 1;
+  }
+  return out;
+}
+
+GraphSpec GraphSpec::load(const std::string& file, const std::map<std::string, std::string>& overrides) {
+  GraphSpec g;
+  g.file = file;
+  const ConfigNode root = ConfigNode::loadFile(file);
+  const std::filesystem::path base = std::filesystem::absolute(file).parent_path();
+  root.readInRange("domain_id", g.domain_id, 0, 232);
+  root.readChoice("transport", g.transport, {"shm+udp", "udp", "shm"});
+  root.read("hosts", g.hosts);
+  root.read("vars", g.vars);
+  for (const auto& kv : overrides) g.vars[kv.first] = kv.second;
+  if (!root.has("components")) root.fail("components", "is required (a list)");
+  const YAML::Node list = root.raw()["components"];
+  if (!list.IsSequence()) root.fail("components", "must be a list");
+  YAML::Node used;
+  root.read("components", used);  // marks the key as known for finish()
+  root.finish();
+  std::set<std::string> names;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode n(list[i], file, "components[" + std::to_string(i) + "]");
+    ComponentSpec c;
+    c.name = n.require<std::string>("name");
+    c.exe = n.require<std::string>("exe");
+    n.read("host", c.host);
+    if (!c.host.empty() && !g.hosts.empty() && !g.hosts.count(c.host))
+      n.fail("host", "'" + c.host + "' is not in hosts:");
+    n.read("params", c.params);
+    if (!c.params.empty()) {
+      c.params = substitute(c.params, g.vars, n.keyPath("params"));
+      if (std::filesystem::path(c.params).is_relative()) c.params = (base / c.params).lexically_normal().string();
+      if (!std::filesystem::exists(c.params)) n.fail("params", "file not found: " + c.params);
+    }
+    n.read("remap", c.remap);
+    n.read("args", c.args);
+    for (auto& a : c.args) a = substitute(a, g.vars, n.keyPath("args"));
+    std::string restart = "never";
+    n.readChoice("restart", restart, {"never", "on-failure", "always"});
+    c.restart = restart == "never"    ? ComponentSpec::Restart::kNever
+                : restart == "always" ? ComponentSpec::Restart::kAlways
+                                      : ComponentSpec::Restart::kOnFailure;
+    n.readInRange("max_restarts", c.max_restarts, 0, 1000);
+    n.read("ends_graph", c.ends_graph);
+    n.finish();
+    if (!names.insert(c.name).second) n.fail("name", "duplicate component name '" + c.name + "'");
+    g.components.push_back(c);
+  }
+  return g;
+}
+
+std::vector<std::string> GraphSpec::commandLine(const ComponentSpec& c, const std::string& bin_dir) const {
+  std::vector<std::string> argv;
+  argv.push_back(c.exe.find('/') == std::string::npos ? bin_dir + "/" + c.exe : c.exe);
+  argv.insert(argv.end(), {"--domain", std::to_string(domain_id), "--transport", transport, "--name", c.name});
+  if (!c.params.empty()) argv.insert(argv.end(), {"--params", c.params});
+  for (const auto& kv : c.remap) argv.insert(argv.end(), {"--remap", kv.first + ":=" + kv.second});
+  argv.insert(argv.end(), c.args.begin(), c.args.end());
+  return argv;
+}
+
+}  // namespace lmsckf::launch

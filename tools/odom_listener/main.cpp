@@ -1,0 +1,173 @@
+// lmsckf_odom_listener: the example planner-side subscriber.
+//
+//   lmsckf_odom_listener [--topic /lmsckf/odometry]... [--tum FILE] [--count N]
+//                        [--idle-exit S] [--quiet] [common DDS flags]
+//
+// Subscribes nav_msgs/Odometry (reliable, transient-local: joining late still
+// gives the latest poses), writes TUM lines "t[s] x y z qx qy qz qw", prints
+// once a second the rate and the end-to-end latency: receipt wall time minus
+// the wall time at which lmsckf_replay scheduled the frame's images (from
+// the replay's status: clock_t0_ns, clock_wall0_ns, speed; so it is valid
+// for realtime and <k>x replays on the same host). Exits after --count
+// poses, after --idle-exit seconds without a pose (once one arrived), or on
+// Ctrl-C, with a summary (poses, rate, latency p50/p90/p99/max).
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "dds/cli_helpers.h"
+#include "dds/component.h"
+#include "dds/conversions.h"
+
+namespace {
+namespace ldds = lmsckf::dds;
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+int run(int argc, char** argv) {
+  ldds::blockShutdownSignals();
+  ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "odom_listener");
+  std::vector<std::string> topics;
+  for (std::string t; !(t = ldds::takeOption(opt.extra, "--topic", "")).empty();) topics.push_back(t);
+  if (topics.empty()) topics.push_back(ldds::topic::kOdometry);
+  const std::string tum_file = ldds::takeOption(opt.extra, "--tum", "");
+  const long count = std::stol(ldds::takeOption(opt.extra, "--count", "0"));
+  const double idle_exit_s = std::atof(ldds::takeOption(opt.extra, "--idle-exit", "0").c_str());
+  const bool quiet = ldds::takeFlag(opt.extra, "--quiet");
+  ldds::rejectUnknown(opt.extra);
+
+  std::ofstream tum;
+  if (!tum_file.empty()) {
+    tum.open(tum_file);
+    if (!tum) throw lmsckf::InputError(tum_file, "cannot open for writing");
+    tum << std::fixed << std::setprecision(9);
+  }
+  ldds::Participant participant(opt.dds);
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<double> latency_ms;
+  uint64_t poses = 0, window_poses = 0;
+  bool have_clock = false;
+  int64_t clock_t0 = 0, wall0 = 0;
+  double speed = 0.0;
+  auto last_rx = std::chrono::steady_clock::now();
+  const auto t_begin = std::chrono::steady_clock::now();
+
+  ldds::Reader<lmsckf_msgs::msg::ComponentStatus> statuses(
+      participant, opt.topic(ldds::topic::kStatus), ldds::StreamQos::estimate(1),
+      [&](const lmsckf_msgs::msg::ComponentStatus& s, const ldds::fdds::SampleInfo&) {
+        if (s.name() != "replay") return;
+        std::lock_guard<std::mutex> lock(m);
+        for (const auto& kv : s.details()) {
+          if (kv.key() == "clock_t0_ns") clock_t0 = std::stoll(kv.value());
+          if (kv.key() == "clock_wall0_ns") wall0 = std::stoll(kv.value());
+          if (kv.key() == "speed") speed = std::atof(kv.value().c_str());
+        }
+        have_clock = speed > 0.0 && wall0 != 0;
+      });
+  std::vector<std::unique_ptr<ldds::Reader<nav_msgs::msg::Odometry>>> readers;
+  for (const auto& t : topics) {
+    const std::string dds_topic = opt.topic(t);
+    readers.push_back(std::make_unique<ldds::Reader<nav_msgs::msg::Odometry>>(
+        participant, dds_topic, ldds::StreamQos::estimate(10),
+        [&, dds_topic](const nav_msgs::msg::Odometry& msg, const ldds::fdds::SampleInfo&) {
+          const int64_t rx_ns = ldds::wallNowNs();
+          lmsckf::OdometryEstimate o;
+          try {
+            o = ldds::fromOdometryMsg(msg, dds_topic);
+          } catch (const lmsckf::InputError& e) {
+            std::cerr << "odom_listener: dropped: " << e.what() << "\n";
+            return;
+          }
+          std::lock_guard<std::mutex> lock(m);
+          ++poses;
+          ++window_poses;
+          last_rx = std::chrono::steady_clock::now();
+          if (have_clock) {
+            const double sched_ns = static_cast<double>(wall0) + static_cast<double>(o.t_ns - clock_t0) / speed;
+            latency_ms.push_back((static_cast<double>(rx_ns) - sched_ns) * 1e-6);
+          }
+          if (tum) {
+            const auto& q = o.q_W_B_hamilton;
+            tum << lmsckf::toSeconds(o.t_ns) << ' ' << o.p_W_B.x() << ' ' << o.p_W_B.y() << ' ' << o.p_W_B.z() << ' '
+                << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+          }
+          cv.notify_all();
+        }));
+  }
+  if (!quiet) {
+    std::cerr << "odom_listener: listening on";
+    for (const auto& r : readers) std::cerr << " " << r->topicName();
+    std::cerr << " (domain " << opt.dds.domain_id << ")\n";
+  }
+  std::atomic<bool> stop{false};
+  std::thread sig([&] {
+    ldds::waitForShutdown();
+    stop = true;
+    cv.notify_all();
+  });
+  {
+    std::unique_lock<std::mutex> lock(m);
+    auto next_print = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    size_t printed_lat = 0;
+    while (!stop) {
+      cv.wait_until(lock, next_print,
+                    [&] { return stop.load() || (count > 0 && poses >= static_cast<uint64_t>(count)); });
+      if (count > 0 && poses >= static_cast<uint64_t>(count)) break;
+      const auto now = std::chrono::steady_clock::now();
+      if (idle_exit_s > 0.0 && poses > 0 && now - last_rx > std::chrono::duration<double>(idle_exit_s)) break;
+      if (now >= next_print) {
+        next_print = now + std::chrono::seconds(1);
+        if (!quiet && poses > 0) {
+          std::vector<double> win(latency_ms.begin() + static_cast<long>(printed_lat), latency_ms.end());
+          printed_lat = latency_ms.size();
+          if (win.empty())
+            std::fprintf(stderr, "odom_listener: %llu poses, %.1f Hz\n", static_cast<unsigned long long>(poses),
+                         static_cast<double>(window_poses));
+          else
+            std::fprintf(stderr, "odom_listener: %llu poses, %.1f Hz, latency p50 %.2f ms p99 %.2f ms\n",
+                         static_cast<unsigned long long>(poses), static_cast<double>(window_poses),
+                         percentile(win, 0.5), percentile(win, 0.99));
+          window_poses = 0;
+        }
+      }
+    }
+  }
+  if (!stop) ldds::requestShutdown();
+  sig.join();
+  readers.clear();
+  std::lock_guard<std::mutex> lock(m);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  std::printf("odom_listener summary: %llu poses in %.2f s", static_cast<unsigned long long>(poses), secs);
+  if (!latency_ms.empty())
+    std::printf(", latency (image scheduled -> odometry received) p50 %.2f ms p90 %.2f ms p99 %.2f ms max %.2f ms",
+                percentile(latency_ms, 0.5), percentile(latency_ms, 0.9), percentile(latency_ms, 0.99),
+                percentile(latency_ms, 1.0));
+  std::printf("\n");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "odom_listener: " << e.what() << "\n";
+    return 1;
+  }
+}

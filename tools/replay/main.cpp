@@ -1,0 +1,270 @@
+// lmsckf_replay: publishes a EuRoC-layout folder on ROS 2-style topics
+// (rt/cam0/image_raw, rt/cam1/image_raw, rt/imu0; rename with --remap).
+//
+//   lmsckf_replay --dataset DIR [--rate realtime|lossless|<k>x] [--start S]
+//                 [--duration S] [--loop N] [--wait-for NAMES] [--ack-timeout-ms N]
+//                 [--no-progress] [common DDS flags: --domain --transport --remap ...]
+//
+// Rate control:
+//   realtime  stamps paced at wall-clock speed (default)
+//   <k>x      k times real time (e.g. 2x, 0.5x)
+//   lossless  paced by the graph: after each frame (and the one IMU sample
+//             past it, which the consumers need to release the frame) wait
+//             for the backend's /lmsckf/frame_ack; a slow machine changes the
+//             timing, never the result. Everything is reliable.
+// Before publishing, waits until the components named by --wait-for
+// (comma-separated; lossless default: msckf_backend) report "ready" on
+// /lmsckf/status, i.e. their whole data path is matched.
+// A missing right image is sent as a 0x0 mono8 image (see dds/stereo_pairer.h).
+// The replay's own status carries the pacing clock (clock_t0_ns,
+// clock_wall0_ns, speed) so lmsckf_odom_listener can measure latency from
+// the scheduled image publication.
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "dataset/euroc_dataset.h"
+#include "dds/cli_helpers.h"
+#include "dds/component.h"
+#include "dds/conversions.h"
+
+namespace {
+namespace ldds = lmsckf::dds;
+using Clock = std::chrono::steady_clock;
+
+std::set<std::string> splitNames(const std::string& s) {
+  std::set<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.insert(item);
+  return out;
+}
+
+double parseSeconds(const std::string& flag, const std::string& v) {
+  try {
+    size_t pos = 0;
+    const double x = std::stod(v, &pos);
+    if (pos != v.size() || !(x >= 0.0)) throw std::invalid_argument(v);
+    return x;
+  } catch (const std::exception&) {
+    throw lmsckf::InputError(flag, "expected seconds >= 0, got '" + v + "'");
+  }
+}
+
+int run(int argc, char** argv) {
+  ldds::blockShutdownSignals();
+  ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "replay");
+  const std::string dataset_dir = ldds::takeOption(opt.extra, "--dataset", "");
+  const std::string rate = ldds::takeOption(opt.extra, "--rate", "realtime");
+  const double start_s = parseSeconds("--start", ldds::takeOption(opt.extra, "--start", "0"));
+  const double duration_s = parseSeconds("--duration", ldds::takeOption(opt.extra, "--duration", "0"));
+  const int loops = std::stoi(ldds::takeOption(opt.extra, "--loop", "1"));
+  const int ack_timeout_ms = std::stoi(ldds::takeOption(opt.extra, "--ack-timeout-ms", "5000"));
+  const bool progress = !ldds::takeFlag(opt.extra, "--no-progress");
+  const bool lossless = rate == "lossless";
+  const std::set<std::string> wait_for =
+      splitNames(ldds::takeOption(opt.extra, "--wait-for", lossless ? "msckf_backend" : ""));
+  ldds::rejectUnknown(opt.extra);
+  if (dataset_dir.empty()) throw lmsckf::InputError("--dataset", "is required (a EuRoC-layout folder)");
+  if (loops < 1) throw lmsckf::InputError("--loop", "must be >= 1");
+  double speed = 1.0;
+  if (!lossless && rate != "realtime") {
+    if (rate.size() < 2 || rate.back() != 'x')
+      throw lmsckf::InputError("--rate", "expected realtime, lossless or <k>x");
+    speed = std::atof(rate.substr(0, rate.size() - 1).c_str());
+    if (!(speed > 0.0)) throw lmsckf::InputError("--rate", "speed factor must be > 0, got '" + rate + "'");
+  }
+  if (lossless) opt.best_effort = false;
+
+  const lmsckf::EurocDataset dataset = lmsckf::EurocDataset::open(dataset_dir);
+  for (const auto& w : dataset.warnings()) std::cerr << "replay: warning: " << w << "\n";
+  const auto pairs = dataset.stereoPairs();
+  if (pairs.empty()) throw lmsckf::InputError(dataset_dir, "no stereo frames");
+  const int64_t first_ns = pairs.front().t_ns;
+  const int64_t span_ns = pairs.back().t_ns - first_ns;
+  lmsckf::EurocPlayer::Options po;
+  po.start_ns = first_ns + lmsckf::toNanoseconds(start_s);
+  po.end_ns = duration_s > 0.0 ? po.start_ns + lmsckf::toNanoseconds(duration_s) : INT64_MAX;
+
+  ldds::Participant participant(opt.dds);
+  ldds::Writer<sensor_msgs::msg::Image> cam0(participant, opt.topic(ldds::topic::kCam0Raw), opt.sensorQos(4));
+  ldds::Writer<sensor_msgs::msg::Image> cam1(participant, opt.topic(ldds::topic::kCam1Raw), opt.sensorQos(4));
+  ldds::Writer<sensor_msgs::msg::Imu> imu(participant, opt.topic(ldds::topic::kImu), opt.sensorQos(400));
+  ldds::StatusReporter status(participant, opt);
+
+  std::mutex m;
+  std::condition_variable cv;
+  int64_t acked_t_ns = INT64_MIN;
+  std::map<std::string, std::string> states;
+  ldds::Reader<lmsckf_msgs::msg::FrameAck> acks(
+      participant, opt.topic(ldds::topic::kFrameAck), ldds::StreamQos::sensor(true, 50),
+      [&](const lmsckf_msgs::msg::FrameAck& a, const ldds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(m);
+        acked_t_ns = std::max(acked_t_ns, ldds::fromTimeMsg(a.header().stamp()));
+        cv.notify_all();
+      });
+  ldds::Reader<lmsckf_msgs::msg::ComponentStatus> statuses(
+      participant, opt.topic(ldds::topic::kStatus), ldds::StreamQos::estimate(1),
+      [&](const lmsckf_msgs::msg::ComponentStatus& s, const ldds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(m);
+        states[s.name()] = s.alive() ? s.state() : "stopped";
+        cv.notify_all();
+      });
+  status.setState("waiting for graph");
+  if (!wait_for.empty()) {
+    std::cerr << "replay: waiting for components to be ready:";
+    for (const auto& n : wait_for) std::cerr << " " << n;
+    std::cerr << "\n";
+    std::unique_lock<std::mutex> lock(m);
+    const bool ok = cv.wait_for(lock, std::chrono::seconds(60), [&] {
+      for (const auto& n : wait_for) {
+        const auto it = states.find(n);
+        if (it == states.end() || it->second == "waiting" || it->second == "starting" || it->second == "stopped")
+          return false;
+      }
+      return true;
+    });
+    if (!ok) throw std::runtime_error("components not ready within 60 s (check the domain id and that they run)");
+    if (lossless && !acks.waitForMatched(1, std::chrono::seconds(10)))
+      throw std::runtime_error("no frame_ack writer matched (is msckf_backend running?)");
+  }
+
+  uint64_t frames = 0, imu_count = 0, dropped = 0, late = 0, ack_timeouts = 0, missing_right = 0, skipped = 0;
+  const Clock::time_point t_start = Clock::now();
+  const int64_t wall0_ns = ldds::wallNowNs();
+  sensor_msgs::msg::Image msg0, msg1;
+  bool interrupted = false;
+  std::atomic<bool> stop{false};
+  std::thread sig([&] {
+    ldds::waitForShutdown();
+    stop = true;
+    cv.notify_all();
+  });
+
+  auto waitAck = [&](int64_t t_ns) {
+    std::unique_lock<std::mutex> lock(m);
+    if (!cv.wait_for(lock, std::chrono::milliseconds(ack_timeout_ms), [&] { return stop || acked_t_ns >= t_ns; })) {
+      ++ack_timeouts;
+      std::cerr << "replay: no frame_ack for " << t_ns << " within " << ack_timeout_ms << " ms\n";
+    }
+  };
+
+  const int64_t loop_shift_ns = span_ns + 50'000'000;
+  const int64_t clock_t0_ns = po.start_ns;
+  status.setDetail("clock_t0_ns", std::to_string(clock_t0_ns));
+  status.setDetail("clock_wall0_ns", std::to_string(wall0_ns));
+  status.setDetail("speed", lossless ? "0" : std::to_string(speed));
+  status.setState("publishing");
+  Clock::time_point last_progress = Clock::now();
+  for (int loop = 0; loop < loops && !stop; ++loop) {
+    lmsckf::EurocPlayer player(dataset, po);
+    const int64_t shift = static_cast<int64_t>(loop) * loop_shift_ns;
+    lmsckf::EurocPlayer::Event ev;
+    bool pending_ack = false;
+    int64_t pending_t = 0;
+    while (!stop) {
+      bool have = false;
+      try {
+        have = player.next(ev);
+      } catch (const lmsckf::InputError& e) {
+        // A missing or unreadable image: report and skip that frame.
+        std::cerr << "replay: skipped: " << e.what() << "\n";
+        ++skipped;
+        continue;
+      }
+      if (!have) break;
+      const int64_t t = (ev.kind == lmsckf::EurocPlayer::Event::Kind::kImu ? ev.imu.t_ns : ev.stereo.t_ns) + shift;
+      if (!lossless) {
+        const auto due =
+            t_start + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(t - clock_t0_ns) / speed));
+        const auto now = Clock::now();
+        if (due > now)
+          std::this_thread::sleep_until(due);  // pacing a real-time stream, not synchronization
+        else if (now - due > std::chrono::milliseconds(20))
+          ++late;
+      }
+      if (ev.kind == lmsckf::EurocPlayer::Event::Kind::kImu) {
+        lmsckf::ImuSample s = ev.imu;
+        s.t_ns = t;
+        if (!imu.write(ldds::toImuMsg(s, "imu0"))) ++dropped;
+        ++imu_count;
+        if (pending_ack && t > pending_t) {
+          waitAck(pending_t);
+          pending_ack = false;
+        }
+        continue;
+      }
+      if (pending_ack) {  // no IMU sample between two frames
+        waitAck(pending_t);
+        pending_ack = false;
+      }
+      if (ev.stereo.cam0.empty()) {
+        ++skipped;
+        continue;
+      }
+      // cam1 first: cam0 completes the pair at the consumers in the common case.
+      bool ok = true;
+      if (ev.stereo.hasCam1()) {
+        ldds::toImageMsg(ev.stereo.cam1, t, "cam1", msg1);
+        ok = cam1.write(msg1) && ok;
+      } else {
+        ++missing_right;
+        ok = cam1.write(ldds::emptyImageMsg(t, "cam1")) && ok;
+      }
+      ldds::toImageMsg(ev.stereo.cam0, t, "cam0", msg0);
+      ok = cam0.write(msg0) && ok;
+      if (!ok) ++dropped;
+      ++frames;
+      status.countOut();
+      if (lossless) {
+        pending_ack = true;
+        pending_t = t;
+      }
+      if (progress && Clock::now() - last_progress > std::chrono::seconds(1)) {
+        last_progress = Clock::now();
+        std::fprintf(stderr, "replay: loop %d/%d frame %zu/%zu (%.0f%%) imu %llu\n", loop + 1, loops,
+                     player.framesDone(), player.framesTotal(),
+                     100.0 * static_cast<double>(player.framesDone()) / static_cast<double>(player.framesTotal()),
+                     static_cast<unsigned long long>(imu_count));
+      }
+    }
+    if (pending_ack && !stop) waitAck(pending_t);
+  }
+  interrupted = stop;
+  const double elapsed_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  // Reliable writers: make sure the last samples reached every reader.
+  cam0.waitForAcknowledgments(std::chrono::seconds(2));
+  cam1.waitForAcknowledgments(std::chrono::seconds(2));
+  imu.waitForAcknowledgments(std::chrono::seconds(2));
+  std::printf(
+      "replay summary: %s, %llu frames (%llu without right image, %llu skipped), %llu IMU samples in %.2f s; "
+      "dropped %llu, late %llu, ack timeouts %llu%s\n",
+      lossless ? "lossless" : (rate == "realtime" ? "realtime" : rate.c_str()), static_cast<unsigned long long>(frames),
+      static_cast<unsigned long long>(missing_right), static_cast<unsigned long long>(skipped),
+      static_cast<unsigned long long>(imu_count), elapsed_s, static_cast<unsigned long long>(dropped),
+      static_cast<unsigned long long>(late), static_cast<unsigned long long>(ack_timeouts),
+      interrupted ? " (interrupted)" : "");
+  std::fflush(stdout);
+  status.stop();
+  if (!stop) ldds::requestShutdown();
+  sig.join();
+  return (dropped == 0 && ack_timeouts == 0) ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "replay: " << e.what() << "\n";
+    return 1;
+  }
+}
