@@ -290,10 +290,26 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
   // Seed: the previous depth when there is one (the point moved little in
   // depth since the last frame), else the configured depth or infinity
   // (rotation only), projected through cam1's model.
+  // New features take the median depth of the tracks in their grid cell (the
+  // scene's depth varies smoothly): a seed far from the true disparity lets
+  // KLT lock onto a look-alike along the epipolar line in periodic texture.
+  const GridLayout grid(calib_.cam0.model.width(), calib_.cam0.model.height(), config_.grid_rows, config_.grid_cols);
+  std::vector<std::vector<double>> cell_depths(size_t(grid.cells()));
+  std::vector<double> all_depths;
+  for (size_t i = 0; i < n; ++i)
+    if (tracks[i].depth_m > 0.0) {
+      cell_depths[size_t(grid.cellOf(tracks[i].uv0))].push_back(tracks[i].depth_m);
+      all_depths.push_back(tracks[i].depth_m);
+    }
+  std::vector<double> cell_seed(cell_depths.size(), config_.stereo_default_depth_m);
+  const double global_seed = all_depths.size() >= 5 ? median(all_depths) : config_.stereo_default_depth_m;
+  for (size_t c = 0; c < cell_depths.size(); ++c)
+    cell_seed[c] = cell_depths[c].size() >= 2 ? median(cell_depths[c]) : global_seed;
+
   std::vector<cv::Point2f> p0(n), p1(n);
   for (size_t i = 0; i < n; ++i) {
     p0[i] = tracks[i].uv0;
-    const double d = tracks[i].depth_m > 0.0 ? tracks[i].depth_m : config_.stereo_default_depth_m;
+    const double d = tracks[i].depth_m > 0.0 ? tracks[i].depth_m : cell_seed[size_t(grid.cellOf(tracks[i].uv0))];
     Eigen::Vector3d p_C1 = R_C1_C0_ * tracks[i].xy0.homogeneous();
     if (d > 0.0) p_C1 = d * p_C1 + t_C1_C0_;
     const std::optional<Eigen::Vector2d> uv = m1.project(p_C1);
@@ -304,12 +320,45 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
   std::vector<float> err;
   cv::calcOpticalFlowPyrLK(pyr0_, pyr1_, p0, p1, status, err, win_, config_.pyramid_levels, term_,
                            cv::OPTFLOW_USE_INITIAL_FLOW, config_.klt_min_eig);
+  // Ambiguity test for new features: a second KLT seeded at the near end
+  // (stereo_ambiguity_depth_m) must land on the same spot; in periodic
+  // texture the two seeds converge to different look-alikes along the
+  // epipolar line, which the epipolar test cannot see.
+  std::vector<uint8_t> ambiguous(n, 0);
+  if (config_.stereo_ambiguity_depth_m > 0.0) {
+    std::vector<size_t> fresh;
+    std::vector<cv::Point2f> q0, q1;
+    for (size_t i = 0; i < n; ++i) {
+      if (tracks[i].id != 0 || !status[i]) continue;
+      const Eigen::Vector3d p_C1 =
+          config_.stereo_ambiguity_depth_m * (R_C1_C0_ * tracks[i].xy0.homogeneous()) + t_C1_C0_;
+      const std::optional<Eigen::Vector2d> uv = m1.project(p_C1);
+      if (!uv || !uv->allFinite()) continue;
+      fresh.push_back(i);
+      q0.push_back(p0[i]);
+      q1.push_back(toCv(*uv));
+    }
+    if (!fresh.empty()) {
+      std::vector<uchar> st2;
+      cv::calcOpticalFlowPyrLK(pyr0_, pyr1_, q0, q1, st2, err, win_, config_.pyramid_levels, term_,
+                               cv::OPTFLOW_USE_INITIAL_FLOW, config_.klt_min_eig);
+      for (size_t k = 0; k < fresh.size(); ++k) {
+        const cv::Point2f d = q1[k] - p1[fresh[k]];
+        if (st2[k] && std::hypot(d.x, d.y) > config_.forward_backward_px) ambiguous[fresh[k]] = 1;
+      }
+    }
+  }
+
   const cv::Mat& img1 = pyr1_[0];
   std::vector<double> epi;
   epi.reserve(n);
   for (size_t i = 0; i < n; ++i) {
     if (!status[i] || !inImage(p1[i], img1, config_.track_border_px)) {
       ++stats_.stereo_lost_klt;
+      continue;
+    }
+    if (ambiguous[i]) {
+      ++stats_.rejected_ambiguous;
       continue;
     }
     const Eigen::Vector2d x1 = m1.pixelToNormalized(toEigen(p1[i]));

@@ -25,6 +25,7 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("track_border_px", c.track_border_px, 0, 200);
   n.readInRange("stereo_epipolar_px", c.stereo_epipolar_px, 0.01, 100.0);
   n.readInRange("stereo_default_depth_m", c.stereo_default_depth_m, 0.0, 1e4);
+  n.readInRange("stereo_ambiguity_depth_m", c.stereo_ambiguity_depth_m, 0.0, 1e4);
   n.readInRange("stereo_min_depth_m", c.stereo_min_depth_m, 0.0, 1e3);
   n.read("require_stereo_for_new", c.require_stereo_for_new);
   n.readInRange("ransac_threshold_px", c.ransac_threshold_px, 0.01, 100.0);

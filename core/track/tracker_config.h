@@ -35,8 +35,11 @@ struct TrackerConfig {
   // --- Stereo (left -> right), checked against the epipolar constraint ----
   double stereo_epipolar_px = 2.0;      ///< max distance to the epipolar line in cam1 (px)
   double stereo_default_depth_m = 0.0;  ///< seed depth for new features; 0 = infinitely far
-  double stereo_min_depth_m = 0.1;      ///< a match implying a closer point is rejected
-  bool require_stereo_for_new = true;   ///< new features must match in cam1 when cam1 is present
+  /// New features are matched a second time from a seed at this depth and
+  /// dropped when the two matches disagree (periodic texture); 0 = off.
+  double stereo_ambiguity_depth_m = 0.0;
+  double stereo_min_depth_m = 0.1;     ///< a match implying a closer point is rejected
+  bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
 
   // --- Temporal outlier rejection: gyro-aided two-point RANSAC -------------
   double ransac_threshold_px = 2.0;  ///< distance to the epipolar line (px)

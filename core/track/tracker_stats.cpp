@@ -8,7 +8,8 @@ std::string TrackerStats::csvHeader() {
   return "t_ns,frame,has_cam1,prior_used,imu_gap,prior_rotation_deg,tracks_in,tracked,lost_klt,"
          "rejected_forward_backward,rejected_ransac_cam0,rejected_ransac_cam1,pruned_grid,expired_age,"
          "prediction_error_px_median,detected,new_features,stereo_attempted,stereo_matched,stereo_lost_klt,"
-         "rejected_epipolar,rejected_depth,stereo_epipolar_px_median,features_out,features_out_stereo,time_ms,"
+         "rejected_epipolar,rejected_depth,rejected_ambiguous,stereo_epipolar_px_median,features_out,features_out_"
+         "stereo,time_ms,"
          "time_pyramid_ms,time_temporal_ms,time_detect_ms,time_stereo_ms";
 }
 
@@ -20,8 +21,9 @@ std::string TrackerStats::csvRow() const {
      << ',' << rejected_ransac_cam0 << ',' << rejected_ransac_cam1 << ',' << pruned_grid << ',' << expired_age << ','
      << prediction_error_px_median << ',' << detected << ',' << new_features << ',' << stereo_attempted << ','
      << stereo_matched << ',' << stereo_lost_klt << ',' << rejected_epipolar << ',' << rejected_depth << ','
-     << stereo_epipolar_px_median << ',' << features_out << ',' << features_out_stereo << ',' << time_ms << ','
-     << time_pyramid_ms << ',' << time_temporal_ms << ',' << time_detect_ms << ',' << time_stereo_ms;
+     << rejected_ambiguous << ',' << stereo_epipolar_px_median << ',' << features_out << ',' << features_out_stereo
+     << ',' << time_ms << ',' << time_pyramid_ms << ',' << time_temporal_ms << ',' << time_detect_ms << ','
+     << time_stereo_ms;
   return os.str();
 }
 

@@ -38,6 +38,7 @@ struct TrackerStats {
   int stereo_lost_klt = 0;
   int rejected_epipolar = 0;
   int rejected_depth = 0;                   ///< behind the camera / too close
+  int rejected_ambiguous = 0;               ///< new feature whose near-seeded match landed elsewhere
   double stereo_epipolar_px_median = -1.0;  ///< over accepted matches, -1 if none
 
   // Output

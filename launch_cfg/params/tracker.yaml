@@ -25,6 +25,7 @@ track_border_px: 3
 # Stereo matching, left -> right, epipolar check E = [t]x R
 stereo_epipolar_px: 2.0
 stereo_default_depth_m: 0.0   # seed depth for new features; 0 = infinitely far
+stereo_ambiguity_depth_m: 0.0 # >0: new features matched again from a seed at this depth must agree; 0 = off
 stereo_min_depth_m: 0.1
 require_stereo_for_new: true
 

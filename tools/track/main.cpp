@@ -39,6 +39,7 @@ void usage() {
                "  --synth-truth FILE the SynthConfig YAML that made a lmsckf_synth DATASET: check every track\n"
                "                     against the true geometry (reprojection > --truth-px, default 2)\n"
                "  --truth-out FILE   per-frame truth statistics (CSV)\n"
+               "  --truth-obs FILE   every checked observation with its reprojection errors (CSV)\n"
                "(--video is not supported: this OpenCV build is used without videoio; use --frames)\n";
 }
 
@@ -52,7 +53,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dataset, config_file, enhance_file, out_file, frames_dir, truth_file, truth_out;
+  std::string dataset, config_file, enhance_file, out_file, frames_dir, truth_file, truth_out, truth_obs;
   double truth_px = 2.0;
   long max_frames = -1, frames_every = 1;
   bool use_imu = true;
@@ -85,6 +86,8 @@ int main(int argc, char** argv) {
       truth_file = value();
     else if (a == "--truth-out")
       truth_out = value();
+    else if (a == "--truth-obs")
+      truth_obs = value();
     else if (a == "--truth-px")
       truth_px = std::stod(value());
     else if (a == "--video") {
@@ -122,7 +125,7 @@ int main(int argc, char** argv) {
 #endif
 #ifdef LMSCKF_TRACK_WITH_SYNTH
     std::unique_ptr<lmsckf::track::SynthTruthChecker> truth;
-    std::ofstream truth_csv;
+    std::ofstream truth_csv, truth_obs_csv;
     if (!truth_file.empty()) {
       truth = std::make_unique<lmsckf::track::SynthTruthChecker>(
           lmsckf::synth::SynthConfig::fromYaml(lmsckf::ConfigNode::loadFile(truth_file)), truth_px);
@@ -130,6 +133,12 @@ int main(int argc, char** argv) {
         truth_csv.open(truth_out);
         if (!truth_csv) throw lmsckf::InputError(truth_out, "cannot open for writing");
         truth_csv << "t_ns,light,observations,bad_cam0,stereo,bad_cam1,stereo_matched\n";
+      }
+      if (!truth_obs.empty()) {
+        truth_obs_csv.open(truth_obs);
+        if (!truth_obs_csv) throw lmsckf::InputError(truth_obs, "cannot open for writing");
+        truth_obs_csv << "t_ns,id,age,u0_px,v0_px,err_cam0_px,err_cam1_px\n";
+        truth->dumpObservations(&truth_obs_csv);
       }
     }
     long t_obs = 0, t_bad0 = 0, t_st = 0, t_bad1 = 0;

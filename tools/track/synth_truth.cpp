@@ -21,16 +21,22 @@ TruthFrameStats SynthTruthChecker::check(const FeatureFrame& frame) {
     if (lm == landmarks_.end()) lm = landmarks_.emplace(o.id, world_->landmarkAt(0, o.uv0_px, frame.t_ns)).first;
     if (!lm->second) continue;
     const Eigen::Vector3d& p_W = *lm->second;
+    double e0 = -1.0, e1 = -1.0;
     if (o.age >= 2) {
       const auto uv = c.cam0.model.project(T_C0_W * p_W);
+      e0 = uv ? (*uv - o.uv0_px).norm() : 1e9;
       ++s.observations;
-      if (!uv || (*uv - o.uv0_px).norm() > threshold_px_) ++s.bad_cam0;
+      if (e0 > threshold_px_) ++s.bad_cam0;
     }
     if (o.has_cam1) {
       const auto uv = c.cam1.model.project(T_C1_W * p_W);
+      e1 = uv ? (*uv - o.uv1_px).norm() : 1e9;
       ++s.stereo;
-      if (!uv || (*uv - o.uv1_px).norm() > threshold_px_) ++s.bad_cam1;
+      if (e1 > threshold_px_) ++s.bad_cam1;
     }
+    if (dump_)
+      *dump_ << frame.t_ns << ',' << o.id << ',' << o.age << ',' << o.uv0_px.x() << ',' << o.uv0_px.y() << ',' << e0
+             << ',' << e1 << '\n';
   }
   return s;
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
 
 #include "common/feature_frame.h"
@@ -25,11 +26,14 @@ class SynthTruthChecker {
  public:
   SynthTruthChecker(const synth::SynthConfig& config, double threshold_px);
   TruthFrameStats check(const FeatureFrame& frame);
+  /// Also write every checked observation (t_ns,id,age,err_cam0_px,err_cam1_px; -1 = not checked).
+  void dumpObservations(std::ostream* out) { dump_ = out; }
   const synth::SyntheticWorld& world() const { return *world_; }
 
  private:
   std::unique_ptr<synth::SyntheticWorld> world_;
   double threshold_px_;
+  std::ostream* dump_ = nullptr;
   std::map<uint64_t, std::optional<Eigen::Vector3d>> landmarks_;
 };
 
