@@ -37,6 +37,10 @@ GraphSpec GraphSpec::load(const std::string& file, const std::map<std::string, s
   root.readChoice("transport", g.transport, {"shm+udp", "udp", "shm"});
   root.read("hosts", g.hosts);
   root.read("vars", g.vars);
+  // ${graph_dir}: the graph file's folder, so defaults work from any cwd.
+  const std::map<std::string, std::string> builtin{{"graph_dir", base.lexically_normal().string()}};
+  for (auto& kv : g.vars) kv.second = substitute(kv.second, builtin, file + ": vars." + kv.first);
+  g.vars["graph_dir"] = builtin.at("graph_dir");
   for (const auto& kv : overrides) g.vars[kv.first] = kv.second;
   if (!root.has("components")) root.fail("components", "is required (a list)");
   const YAML::Node list = root.raw()["components"];

@@ -5,7 +5,7 @@
 //   domain_id: 0                 # every process of the graph
 //   transport: shm+udp           # shm+udp | udp | shm
 //   hosts: {sensor: 10.0.0.1, estimator: 10.0.0.2}   # optional, names used below
-//   vars: {dataset: tests/data/euroc_v101_excerpt}   # ${dataset} in args; --set k=v overrides
+//   vars: {dataset: ${graph_dir}/data}   # ${dataset} in args; --set k=v overrides; ${graph_dir} built in
 //   components:
 //     - name: stereo_enhancer            # unique; also the status name
 //       exe: lmsckf_stereo_enhancer      # in the launcher's bin/ unless a path
