@@ -1,6 +1,7 @@
 // The written EuRoC folder: readable by the project's reader, deterministic
 // per seed, dark episodes darken the images as the profile says, clear errors.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -200,6 +201,23 @@ TEST(SynthGenerate, MissingTexturesFallBackToProcedural) {
   cv::Scalar mean, stddev;
   cv::meanStdDev(st.cam0, mean, stddev);
   EXPECT_GT(stddev[0], 10.0);  // textured, not flat
+}
+
+}  // namespace
+}  // namespace lmsckf::synth
+
+namespace lmsckf::synth {
+namespace {
+
+TEST(SynthConfig, ShippedParameterFileHoldsTheDefaults) {
+  const SynthConfig c =
+      SynthConfig::fromYaml(ConfigNode::loadFile(std::string(LMSCKF_SOURCE_DIR) + "/launch_cfg/params/synth.yaml"));
+  const SynthConfig d;
+  EXPECT_EQ(c.builtin, d.builtin);
+  EXPECT_EQ(c.difficulty, d.difficulty);
+  EXPECT_DOUBLE_EQ(c.imu.gyro_noise_density, d.imu.gyro_noise_density);
+  EXPECT_DOUBLE_EQ(c.sensor.full_well_e, d.sensor.full_well_e);
+  EXPECT_EQ(c.scene.objects, d.scene.objects);
 }
 
 }  // namespace

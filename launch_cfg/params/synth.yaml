@@ -1,0 +1,48 @@
+# lmsckf_synth / lmsckf::synth::SynthConfig (docs/synth.md). Every key is optional;
+# these are the defaults. Use with: lmsckf_synth --config launch_cfg/params/synth.yaml --out DIR
+traj_file: ""          # TUM file or EuRoC ground-truth CSV; empty = builtin
+builtin: demo          # demo | circle | figure8
+start_s: 0.0           # window start after the first pose [s]
+duration_s: 10.0       # window length [s] (<= 0: to the end of traj_file)
+knot_dt_s: 0.1         # spline knot spacing [s]
+difficulty: medium     # none | easy | medium | difficult
+bright_lead_s: 2.0     # no dark episode before this time [s]
+seed: 1
+blur: false            # auto-exposure in the dark -> motion blur
+blur_subframes_max: 6
+calib_dir: ""          # EuRoC folder with sensor.yaml files; empty = embedded EuRoC calibration
+textures_dir: ""       # empty = tools/synth/textures of the checkout
+threads: 2
+force: false
+png_compression: 1
+imu:
+  noise: true
+  biases: true
+  gyro_noise_density: 1.6968e-4   # rad/s/sqrt(Hz)
+  gyro_random_walk: 1.9393e-5     # rad/s^2/sqrt(Hz)
+  acc_noise_density: 2.0e-3       # m/s^2/sqrt(Hz)
+  acc_random_walk: 3.0e-3         # m/s^3/sqrt(Hz)
+  gyro_bias_min_radps: 0.01
+  gyro_bias_max_radps: 0.08
+  acc_bias_min_mps2: 0.01
+  acc_bias_max_mps2: 0.08
+scene:
+  wall_margin_m: 1.5
+  floor_margin_m: 0.8
+  ceiling_margin_m: 1.2
+  min_room_size_m: 6.0
+  objects: 16
+  posters: 8
+  clearance_m: 0.6
+  ambient: 0.35
+  light_spacing_m: 3.0
+sensor:
+  target_mean_dn: 110.0
+  full_well_e: 6000.0
+  read_noise_e: 5.0
+  gain: 1.0
+  black_level_dn: 1.0
+  exposure_ms: 5.0
+  max_exposure_ms: 20.0
+  vignetting_power: 2.0
+  noise: true
