@@ -161,7 +161,9 @@ void StereoTracker::trackTemporal(const std::vector<Track>& prev, int64_t t_ns, 
       back[k] = p_prev[keep[k]];
     }
     std::vector<uchar> st2;
-    cv::calcOpticalFlowPyrLK(pyr0_, prev_pyr0_, fwd, back, st2, err, win_, config_.pyramid_levels, term_,
+    // Seeded at the original position, a correct track returns within a pixel:
+    // one pyramid level suffices, and a wrong one fails to come back anyway.
+    cv::calcOpticalFlowPyrLK(pyr0_, prev_pyr0_, fwd, back, st2, err, win_, std::min(1, config_.pyramid_levels), term_,
                              cv::OPTFLOW_USE_INITIAL_FLOW, config_.klt_min_eig);
     std::vector<size_t> kept2;
     kept2.reserve(keep.size());
@@ -316,10 +318,29 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
     p1[i] = (uv && uv->allFinite()) ? toCv(*uv) : p0[i];
   }
   stats_.stereo_attempted = int(n);
-  std::vector<uchar> status;
+  // Tracks with a depth from the last frame are seeded within a pixel or two:
+  // one pyramid level is enough for them; the others get the full pyramid.
+  std::vector<uchar> status(n, 0);
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(pyr0_, pyr1_, p0, p1, status, err, win_, config_.pyramid_levels, term_,
-                           cv::OPTFLOW_USE_INITIAL_FLOW, config_.klt_min_eig);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<size_t> idx;
+    std::vector<cv::Point2f> a, b;
+    for (size_t i = 0; i < n; ++i)
+      if ((tracks[i].depth_m > 0.0) == (pass == 0)) {
+        idx.push_back(i);
+        a.push_back(p0[i]);
+        b.push_back(p1[i]);
+      }
+    if (idx.empty()) continue;
+    std::vector<uchar> st;
+    const int levels = pass == 0 ? std::min(1, config_.pyramid_levels) : config_.pyramid_levels;
+    cv::calcOpticalFlowPyrLK(pyr0_, pyr1_, a, b, st, err, win_, levels, term_, cv::OPTFLOW_USE_INITIAL_FLOW,
+                             config_.klt_min_eig);
+    for (size_t k = 0; k < idx.size(); ++k) {
+      status[idx[k]] = st[k];
+      p1[idx[k]] = b[k];
+    }
+  }
   // Ambiguity test for new features: a second KLT seeded at the near end
   // (stereo_ambiguity_depth_m) must land on the same spot; in periodic
   // texture the two seeds converge to different look-alikes along the
