@@ -9,7 +9,8 @@
 # then coverage / divergence and timing tables.
 #
 # usage: tools/ablation/lmsckf_ablation.sh [-b BIN_DIR] [-c CONFIG] [-o OUT_DIR] [-j JOBS]
-#            [-a ALIGN] [-x "extra lmsckf_run args"] DATASET_DIR...
+#            [-a ALIGN] [-x "extra lmsckf_run args"] [-r] DATASET_DIR...
+# -r reuses runs already in OUT_DIR (a finished <seq>_<variant>.log with a trajectory).
 # Each DATASET_DIR is a EuRoC folder with ground truth (mav0/state_groundtruth_estimate0/data.csv);
 # its name is the sequence name in the table.
 set -euo pipefail
@@ -21,7 +22,8 @@ out="ablation_out"
 jobs=1
 align=posyaw
 extra=""
-while getopts "b:c:o:j:a:x:h" opt; do
+reuse=0
+while getopts "b:c:o:j:a:x:rh" opt; do
   case $opt in
     b) bin="$OPTARG" ;;
     c) config="$OPTARG" ;;
@@ -29,13 +31,14 @@ while getopts "b:c:o:j:a:x:h" opt; do
     j) jobs="$OPTARG" ;;
     a) align="$OPTARG" ;;
     x) extra="$OPTARG" ;;
-    h | *) sed -n '2,15p' "$0"; exit 2 ;;
+    r) reuse=1 ;;
+    h | *) sed -n "2,17p" "$0"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
 if [ $# -eq 0 ]; then
   echo "lmsckf_ablation: no dataset given" >&2
-  sed -n '2,15p' "$0" >&2
+  sed -n "2,17p" "$0" >&2
   exit 2
 fi
 for b in lmsckf_run lmsckf_eval; do
@@ -62,12 +65,16 @@ for d in "$@"; do
   done
 done
 
-export bin config out extra
+export bin config out extra reuse
 export flags_plain="${flags[plain]}" flags_enhance="${flags[enhance]}" flags_bias="${flags[bias]}" flags_lmsckf=""
 # xargs runs a fresh bash per job: pass the flags through the environment.
 run_job() {
   local d="$1" n="$2" v="$3" f
   f="flags_$v"
+  if [ "$reuse" = 1 ] && [ -s "$out/${n}_$v.tum" ] && grep -q "^trajectory:" "$out/${n}_$v.log" 2>/dev/null; then
+    echo "reused $n $v" >&2
+    return 0
+  fi
   # shellcheck disable=SC2086
   if "$bin/lmsckf_run" --dataset "$d" --config "$config" --out "$out/${n}_$v.tum" --quiet ${!f} $extra \
       > "$out/${n}_$v.log" 2>&1; then
@@ -97,7 +104,7 @@ while read -r d n v; do
     ate[$n,$v]="eval failed"
     cov[$n,$v]="-"
   fi
-  resets[$n,$v]="$(grep -o 'divergences [0-9]*, resets [0-9]*' "$out/${n}_$v.log" | awk '{print $2 "/" $4}' || true)"
+  resets[$n,$v]="$(grep -o 'divergences [0-9]*, resets [0-9]*' "$out/${n}_$v.log" | tr -d ',' | awk '{print $2 "/" $4}' || true)"
 done < "$joblist"
 
 echo "Translation ATE RMSE [m] after $align alignment"
