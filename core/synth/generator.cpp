@@ -73,6 +73,9 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
   if (traj_.startTime() > 1e-9 || traj_.endTime() < toSeconds(imu_stamps_.back()) - 1e-9)
     throw InputError(source, window);
 
+  // IMU computed up front (a few ms) so a const world is safe to share between threads.
+  imu_ = synthesizeImu(traj_, calib_.imu.T_B_I, imu_stamps_, 200.0, cfg_.imu, cfg_.seed);
+
   textures_ = TextureBank::load(cfg_.textures_dir.empty() ? defaultTexturesDir() : cfg_.textures_dir, cfg_.seed);
 
   // The scene keeps its clearance from the body and from both cameras.
@@ -111,7 +114,6 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
 }
 
 const std::vector<SynthImuSample>& SyntheticWorld::imuSamples() const {
-  if (imu_.empty()) imu_ = synthesizeImu(traj_, calib_.imu.T_B_I, imu_stamps_, 200.0, cfg_.imu, cfg_.seed);
   return imu_;
 }
 

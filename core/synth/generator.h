@@ -44,7 +44,8 @@ class SyntheticWorld {
   const std::vector<int64_t>& frameStamps() const { return frame_stamps_; }
   /// Trajectory time of a stamp (0 at the first output stamp).
   double toSeconds(int64_t t_ns) const { return static_cast<double>(t_ns - traj_.t0Ns()) * 1e-9; }
-  /// Noisy IMU samples with the true biases (computed once, deterministic per seed).
+  /// Noisy IMU samples with the true biases (deterministic per seed). All const
+  /// methods are safe to call from several threads at once.
   const std::vector<SynthImuSample>& imuSamples() const;
 
   /// Pose of camera `cam` (0/1) in the world at trajectory time t_s: T_W_C = T_W_B * T_B_C.
@@ -72,7 +73,7 @@ class SyntheticWorld {
   LightProfile light_;
   CameraRays rays_[2];
   std::vector<int64_t> imu_stamps_, frame_stamps_;
-  mutable std::vector<SynthImuSample> imu_;
+  std::vector<SynthImuSample> imu_;
   float radiance_scale_ = 1.0f;
 };
 
