@@ -105,17 +105,23 @@ bool Estimator::propagateTo(int64_t t_ns) {
   if (last < t_ns - toNanoseconds(config_.max_imu_extrapolation_s))
     return rejectInput("features: IMU lags the frame at t_ns=" + std::to_string(t_ns) + " by " +
                        std::to_string(toSeconds(t_ns - last)) + " s");
+  // The IMU block is propagated per sample; the IMU-clone cross covariance
+  // once per frame with the product of the transition matrices.
+  Matrix21d Phi_total = Matrix21d::Identity();
   while (!pending_imu_.empty() && pending_imu_.front().t_ns <= t_ns) {
-    propagate(x_, prev_imu_, pending_imu_.front(), noise_, ctx_.g_G, config_.observability_constraint);
+    Phi_total =
+        propagateImuBlock(x_, prev_imu_, pending_imu_.front(), noise_, ctx_.g_G, config_.observability_constraint) *
+        Phi_total;
     prev_imu_ = pending_imu_.front();
     pending_imu_.pop_front();
   }
   if (prev_imu_.t_ns < t_ns) {
     ImuSample end = pending_imu_.empty() ? prev_imu_ : interpolateImu(prev_imu_, pending_imu_.front(), t_ns);
     end.t_ns = t_ns;
-    propagate(x_, prev_imu_, end, noise_, ctx_.g_G, config_.observability_constraint);
+    Phi_total = propagateImuBlock(x_, prev_imu_, end, noise_, ctx_.g_G, config_.observability_constraint) * Phi_total;
     prev_imu_ = end;
   }
+  applyToCrossCovariance(x_, Phi_total);
   return true;
 }
 
@@ -283,11 +289,11 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
 
   ctx_.config = &config_;
   ctx_.chi2 = &chi2_;
-  UpdateStats stats = updateWithLostFeatures(x_, features_, ids, ctx_);
-  stats.add(pruneWindow(x_, features_, tracking_rate, ctx_));
+  const UpdateStats stats = updateWindow(x_, features_, ids, tracking_rate, ctx_);
   status_.last_update = stats;
   status_.total_features_used += static_cast<uint64_t>(stats.used);
   status_.total_chi2_rejects += static_cast<uint64_t>(stats.chi2_rejected);
+  status_.total_triangulation_failures += static_cast<uint64_t>(stats.triangulation_failed);
 
   const std::string why = health_.check(x_, stats);
   if (!why.empty()) {

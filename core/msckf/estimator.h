@@ -39,7 +39,8 @@ struct EstimatorStatus {
   UpdateStats last_update;       ///< counters of the last frame's updates
   uint64_t total_features_used = 0;
   uint64_t total_chi2_rejects = 0;
-  double last_frame_ms = 0.0;  ///< backend time of the last frame (propagation + update)
+  uint64_t total_triangulation_failures = 0;  ///< tracks dropped by triangulation checks
+  double last_frame_ms = 0.0;                 ///< backend time of the last frame (propagation + update)
   double mean_frame_ms = 0.0;
   double max_frame_ms = 0.0;
   int64_t init_t_ns = 0;  ///< stamp of the last (re-)initialization

@@ -50,9 +50,13 @@ StillnessReport detectStill(const std::deque<ImuSample>& imu, int64_t t_end_ns, 
 
 JplQuaternion gravityAlignedOrientation(const Eigen::Vector3d& mean_acc_I) {
   // Columns of R_I_G are the world axes in I: z_G is "up" = a / |a|.
+  // G's x axis: the horizontal projection of the IMU axis most orthogonal to
+  // gravity (well conditioned for any mounting; on EuRoC the IMU x axis is
+  // vertical, so this picks y or z).
   const Eigen::Vector3d z = mean_acc_I.normalized();
-  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z.x() * z;
-  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY() - z.y() * z;
+  int axis = 0;
+  z.cwiseAbs().minCoeff(&axis);
+  Eigen::Vector3d x = Eigen::Vector3d::Unit(axis) - z(axis) * z;
   x.normalize();
   const Eigen::Vector3d y = z.cross(x);
   Eigen::Matrix3d R_I_G;

@@ -30,7 +30,7 @@ StillnessReport detectStill(const std::deque<ImuSample>& imu, int64_t t_end_ns, 
 
 /// The yaw-free orientation whose gravity matches the mean specific force:
 /// R_I_G e_z = a / |a| (the accelerometer measures -g, i.e. "up"), and the
-/// IMU x axis has no y component in G (yaw = 0).
+/// IMU axis most orthogonal to gravity points along G's x axis (yaw = 0).
 JplQuaternion gravityAlignedOrientation(const Eigen::Vector3d& mean_acc_I);
 
 /// The initial state and its 21x21 covariance from a still window.

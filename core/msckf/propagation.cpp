@@ -110,8 +110,8 @@ void constrainTransition(Matrix21d& Phi, const ImuState& before, const ImuState&
   Phi.block<3, 3>(kPos, kTheta) = A2 - (A2 * u - w2) * s;
 }
 
-Matrix21d propagate(FilterState& x, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
-                    const Eigen::Vector3d& g_G, bool observability_constraint) {
+Matrix21d propagateImuBlock(FilterState& x, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
+                            const Eigen::Vector3d& g_G, bool observability_constraint) {
   const double dt = static_cast<double>(b.t_ns - a.t_ns) * kNsToS;
   if (dt <= 0.0) return Matrix21d::Identity();
   Matrix21d F;
@@ -132,17 +132,26 @@ Matrix21d propagate(FilterState& x, const ImuSample& a, const ImuSample& b, cons
   Qc.block<3, 3>(6, 6).diagonal().setConstant(noise.acc_var);
   Qc.block<3, 3>(9, 9).diagonal().setConstant(noise.acc_bias_var);
   // Discrete noise, S-MSCKF: Q = Phi G Qc G^T Phi^T dt.
-  const Matrix21d Q = Phi * G * Qc * G.transpose() * Phi.transpose() * dt;
+  const Matrix21x12d PhiG = Phi * G;
+  const Matrix21d Q = PhiG * Qc * PhiG.transpose() * dt;
+  const Matrix21d P_II = x.P.topLeftCorner<kImuDim, kImuDim>();
+  Matrix21d P_new = Phi * P_II * Phi.transpose() + Q;
+  x.P.topLeftCorner<kImuDim, kImuDim>() = 0.5 * (P_new + P_new.transpose());
+  return Phi;
+}
 
+void applyToCrossCovariance(FilterState& x, const Matrix21d& Phi) {
   const int n = x.dim();
-  Matrix21d P_II = x.P.topLeftCorner<kImuDim, kImuDim>();
-  x.P.topLeftCorner<kImuDim, kImuDim>() = Phi * P_II * Phi.transpose() + Q;
-  if (n > kImuDim) {
-    const Eigen::MatrixXd P_IC = Phi * x.P.topRightCorner(kImuDim, n - kImuDim);
-    x.P.topRightCorner(kImuDim, n - kImuDim) = P_IC;
-    x.P.bottomLeftCorner(n - kImuDim, kImuDim) = P_IC.transpose();
-  }
-  symmetrize(x.P);
+  if (n == kImuDim) return;
+  const Eigen::MatrixXd P_IC = Phi * x.P.topRightCorner(kImuDim, n - kImuDim);
+  x.P.topRightCorner(kImuDim, n - kImuDim) = P_IC;
+  x.P.bottomLeftCorner(n - kImuDim, kImuDim) = P_IC.transpose();
+}
+
+Matrix21d propagate(FilterState& x, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
+                    const Eigen::Vector3d& g_G, bool observability_constraint) {
+  const Matrix21d Phi = propagateImuBlock(x, a, b, noise, g_G, observability_constraint);
+  applyToCrossCovariance(x, Phi);
   return Phi;
 }
 

@@ -53,4 +53,12 @@ void constrainTransition(Matrix21d& Phi, const ImuState& before, const ImuState&
 Matrix21d propagate(FilterState& x, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
                     const Eigen::Vector3d& g_G, bool observability_constraint);
 
+/// As propagate(), but leaves the IMU-clone blocks alone: the caller
+/// accumulates the returned Phi over a frame and applies the product once
+/// (applyToCrossCovariance), which is cheaper than per IMU sample.
+Matrix21d propagateImuBlock(FilterState& x, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
+                            const Eigen::Vector3d& g_G, bool observability_constraint);
+/// P_IC <- Phi P_IC (and its transpose).
+void applyToCrossCovariance(FilterState& x, const Matrix21d& Phi);
+
 }  // namespace lmsckf::msckf

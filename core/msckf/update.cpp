@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <map>
 
 #include "common/math.h"
 
@@ -115,40 +116,84 @@ void applyCorrection(FilterState& x, const Eigen::VectorXd& dx) {
 
 Eigen::VectorXd visualUpdate(FilterState& x, const std::vector<FeatureJacobian>& features, double sigma2) {
   const int n = x.dim();
-  const int nc = n - kImuDim;
   int rows = 0;
   for (const auto& f : features) rows += static_cast<int>(f.r.size());
-  if (rows == 0 || nc == 0) return Eigen::VectorXd::Zero(n);
+  if (rows == 0 || n == kImuDim) return Eigen::VectorXd::Zero(n);
 
-  // Stack on the clone columns only: the stereo model does not involve the IMU block.
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(rows, nc);
-  Eigen::VectorXd r(rows);
-  int row = 0;
-  for (const auto& f : features) {
-    const int m = static_cast<int>(f.r.size());
-    for (size_t k = 0; k < f.clone_ids.size(); ++k) {
-      const int col = x.cloneIndex(f.clone_ids[k]) - kImuDim;
-      H.block(row, col, m, kCloneDim) = f.H.middleCols(kCloneDim * static_cast<int>(k), kCloneDim);
+  // The stereo model involves only the clones the features were seen in:
+  // work on those columns (u), in state order.
+  std::map<int64_t, int> pos;  // clone stamp -> compact block
+  for (const auto& f : features)
+    for (const int64_t id : f.clone_ids) pos.emplace(id, 0);
+  std::vector<int> state_idx;
+  for (auto& kv : pos) {
+    kv.second = static_cast<int>(state_idx.size());
+    state_idx.push_back(x.cloneIndex(kv.first));
+  }
+  const int nu = kCloneDim * static_cast<int>(state_idx.size());
+  std::vector<int> blk;  // per feature scratch: compact block of each of its clones
+
+  Eigen::MatrixXd H;
+  Eigen::VectorXd r;
+  if (rows <= nu) {
+    H.setZero(rows, nu);
+    r.resize(rows);
+    int row = 0;
+    for (const auto& f : features) {
+      const int m = static_cast<int>(f.r.size());
+      for (size_t k = 0; k < f.clone_ids.size(); ++k)
+        H.block(row, kCloneDim * pos.at(f.clone_ids[k]), m, kCloneDim) =
+            f.H.middleCols(kCloneDim * static_cast<int>(k), kCloneDim);
+      r.segment(row, m) = f.r;
+      row += m;
     }
-    r.segment(row, m) = f.r;
-    row += m;
+  } else {
+    // Compression (Mourikis eq. 26-28): with H = [Q1 Q2][T_H; 0], only
+    // T_H dx = Q1^T r carries information. T_H is the Cholesky factor of
+    // H^T H, accumulated block-sparsely per feature (each touches only its
+    // clones), which costs far less than a dense QR of the stacked H.
+    Eigen::MatrixXd Lambda = Eigen::MatrixXd::Zero(nu, nu);
+    Eigen::VectorXd eta = Eigen::VectorXd::Zero(nu);
+    for (const auto& f : features) {
+      const Eigen::MatrixXd HtH = f.H.transpose() * f.H;
+      const Eigen::VectorXd Htr = f.H.transpose() * f.r;
+      const int k = static_cast<int>(f.clone_ids.size());
+      blk.resize(static_cast<size_t>(k));
+      for (int a = 0; a < k; ++a) blk[static_cast<size_t>(a)] = kCloneDim * pos.at(f.clone_ids[static_cast<size_t>(a)]);
+      for (int a = 0; a < k; ++a) {
+        eta.segment<kCloneDim>(blk[static_cast<size_t>(a)]) += Htr.segment<kCloneDim>(kCloneDim * a);
+        for (int b = 0; b < k; ++b)
+          Lambda.block<kCloneDim, kCloneDim>(blk[static_cast<size_t>(a)], blk[static_cast<size_t>(b)]) +=
+              HtH.block<kCloneDim, kCloneDim>(kCloneDim * a, kCloneDim * b);
+      }
+    }
+    // A tiny ridge keeps the factor defined when a direction is unseen
+    // (it then carries no information: its row has ~zero Jacobian and residual).
+    Lambda.diagonal().array() += 1e-12 * Lambda.diagonal().maxCoeff() + 1e-300;
+    const Eigen::LLT<Eigen::MatrixXd> llt(Lambda);
+    H = llt.matrixU();             // T_H (nu x nu, upper)
+    r = llt.matrixL().solve(eta);  // Q1^T r, since T_H^T (Q1^T r) = H^T r
+    rows = nu;
   }
-  // QR compression (Mourikis eq. 26-28): H = Q1 T_H, r_n = Q1^T r; noise stays sigma2 I.
-  if (rows > nc) {
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(H);
-    r.applyOnTheLeft(qr.householderQ().adjoint());
-    H = qr.matrixQR().topRows(nc).triangularView<Eigen::Upper>();
-    r.conservativeResize(nc);
-    rows = nc;
-  }
-  // K = P H^T S^-1 with H = [0 H_c]: P H^T = P_{:,c} H^T.
-  const Eigen::MatrixXd HP = H * x.P.bottomRows(nc);  // rows x n
-  Eigen::MatrixXd S = HP.rightCols(nc) * H.transpose();
+
+  // K = P H^T S^-1 on the involved columns; S = H P_uu H^T + sigma2 I = L L^T.
+  Eigen::MatrixXd P_u(nu, n);
+  for (size_t b = 0; b < state_idx.size(); ++b)
+    P_u.middleRows<kCloneDim>(kCloneDim * static_cast<int>(b)) = x.P.middleRows<kCloneDim>(state_idx[b]);
+  Eigen::MatrixXd W = H * P_u;  // H P_u,: (rows x n)
+  Eigen::MatrixXd S(rows, rows);
+  Eigen::MatrixXd HP_uu(rows, nu);
+  for (size_t b = 0; b < state_idx.size(); ++b)
+    HP_uu.middleCols<kCloneDim>(kCloneDim * static_cast<int>(b)) = W.middleCols<kCloneDim>(state_idx[b]);
+  S.noalias() = HP_uu * H.transpose();
   S.diagonal().array() += sigma2;
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
-  const Eigen::VectorXd dx = HP.transpose() * ldlt.solve(r);
-  x.P.noalias() -= HP.transpose() * ldlt.solve(HP);  // P - K S K^T = P - (HP)^T S^-1 (HP)
-  symmetrize(x.P);
+  const Eigen::LLT<Eigen::MatrixXd> chol(S);
+  chol.matrixL().solveInPlace(W);                     // W = L^-1 H P
+  const Eigen::VectorXd v = chol.matrixL().solve(r);  // L^-1 r
+  const Eigen::VectorXd dx = W.transpose() * v;       // K r = P H^T L^-T L^-1 r
+  // P <- P - W^T W  (= P - K S K^T), as a symmetric rank update of the lower half.
+  x.P.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose(), -1.0);
+  x.P.triangularView<Eigen::StrictlyUpper>() = x.P.transpose().triangularView<Eigen::StrictlyUpper>();
   applyCorrection(x, dx);
   return dx;
 }

@@ -53,26 +53,6 @@ bool gateFeature(Feature& f, const FilterState& x, const std::vector<int64_t>& c
 
 }  // namespace
 
-UpdateStats updateWithLostFeatures(FilterState& x, FeatureMap& features, const std::vector<uint64_t>& current_ids,
-                                   const UpdateContext& ctx) {
-  UpdateStats stats;
-  std::vector<FeatureJacobian> jacobians;
-  std::vector<uint64_t> finished;
-  for (auto& [id, f] : features) {
-    if (std::binary_search(current_ids.begin(), current_ids.end(), id)) continue;
-    finished.push_back(id);
-    // Only observations in clones still in the window count.
-    std::vector<int64_t> clone_ids;
-    for (const auto& kv : f.observations)
-      if (x.clones.count(kv.first)) clone_ids.push_back(kv.first);
-    if (static_cast<int>(clone_ids.size()) < ctx.config->min_track_length) continue;
-    gateFeature(f, x, clone_ids, ctx, jacobians, stats);
-  }
-  if (!jacobians.empty()) visualUpdate(x, jacobians, ctx.sigma2);
-  for (const uint64_t id : finished) features.erase(id);
-  return stats;
-}
-
 std::vector<int64_t> findRedundantClones(const FilterState& x, double tracking_rate, const MsckfConfig& config) {
   std::vector<int64_t> ids;
   if (x.clones.size() < 5) return ids;
@@ -99,28 +79,48 @@ std::vector<int64_t> findRedundantClones(const FilterState& x, double tracking_r
   return ids;
 }
 
-UpdateStats pruneWindow(FilterState& x, FeatureMap& features, double tracking_rate, const UpdateContext& ctx) {
+UpdateStats updateWindow(FilterState& x, FeatureMap& features, const std::vector<uint64_t>& current_ids,
+                         double tracking_rate, const UpdateContext& ctx) {
   UpdateStats stats;
-  if (static_cast<int>(x.clones.size()) <= ctx.config->max_clones) return stats;
-  const std::vector<int64_t> remove = findRedundantClones(x, tracking_rate, *ctx.config);
   std::vector<FeatureJacobian> jacobians;
+  // 1. Finished tracks, on every clone still in the window.
+  std::vector<uint64_t> finished;
   for (auto& [id, f] : features) {
+    if (std::binary_search(current_ids.begin(), current_ids.end(), id)) continue;
+    finished.push_back(id);
+    std::vector<int64_t> clone_ids;
+    for (const auto& kv : f.observations)
+      if (x.clones.count(kv.first)) clone_ids.push_back(kv.first);
+    if (static_cast<int>(clone_ids.size()) < ctx.config->min_track_length) continue;
+    gateFeature(f, x, clone_ids, ctx, jacobians, stats);
+  }
+  for (const uint64_t id : finished) features.erase(id);
+
+  // 2. Redundant clones, when the window is full.
+  std::vector<int64_t> remove;
+  if (static_cast<int>(x.clones.size()) > ctx.config->max_clones)
+    remove = findRedundantClones(x, tracking_rate, *ctx.config);
+  for (auto& [id, f] : features) {
+    if (remove.empty()) break;
     std::vector<int64_t> involved;
     for (const int64_t t : remove)
       if (f.observations.count(t)) involved.push_back(t);
     if (involved.size() < 2) continue;  // one view of a feature says nothing on its own
     gateFeature(f, x, involved, ctx, jacobians, stats);
   }
+
   if (!jacobians.empty()) visualUpdate(x, jacobians, ctx.sigma2);
-  for (auto& kv : features)
-    for (const int64_t t : remove) kv.second.observations.erase(t);
-  for (auto it = features.begin(); it != features.end();) {
-    if (it->second.observations.empty())
-      it = features.erase(it);
-    else
-      ++it;
+
+  if (!remove.empty()) {
+    for (auto it = features.begin(); it != features.end();) {
+      for (const int64_t t : remove) it->second.observations.erase(t);
+      if (it->second.observations.empty())
+        it = features.erase(it);
+      else
+        ++it;
+    }
+    for (const int64_t t : remove) removeClone(x, t);
   }
-  for (const int64_t t : remove) removeClone(x, t);
   return stats;
 }
 

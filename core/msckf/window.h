@@ -35,16 +35,17 @@ struct UpdateContext {
   Eigen::Vector3d g_G = Eigen::Vector3d(0.0, 0.0, -9.81);
 };
 
-/// Uses every track not seen in the current frame (`current_ids` sorted) in
-/// one update, then erases it from the map.
-UpdateStats updateWithLostFeatures(FilterState& x, FeatureMap& features, const std::vector<uint64_t>& current_ids,
-                                   const UpdateContext& ctx);
-
 /// The two clones S-MSCKF would remove (needs >= 5 clones).
 std::vector<int64_t> findRedundantClones(const FilterState& x, double tracking_rate, const MsckfConfig& config);
 
-/// When the window is over max_clones: update with the observations in the
-/// redundant clones, remove them and those observations.
-UpdateStats pruneWindow(FilterState& x, FeatureMap& features, double tracking_rate, const UpdateContext& ctx);
+/// One frame of window management, in a single EKF update:
+///  1. every track not seen in the current frame (`current_ids` sorted) is
+///     triangulated, projected and gated on all its clones, then erased;
+///  2. when the window holds more than max_clones, the tracks seen in the two
+///     redundant clones are used on those clones (tracks longer than the
+///     window are used before their old views go), then the clones and those
+///     observations are removed.
+UpdateStats updateWindow(FilterState& x, FeatureMap& features, const std::vector<uint64_t>& current_ids,
+                         double tracking_rate, const UpdateContext& ctx);
 
 }  // namespace lmsckf::msckf

@@ -162,7 +162,7 @@ class Simulator {
       std::vector<size_t> visible;
       int live = 0;
       for (size_t i = 0; i < landmarks.size(); ++i) {
-        Eigen::Vector2d xy, uv;
+        Eigen::Vector2d xy = Eigen::Vector2d::Zero(), uv = xy;
         const bool vis = project(T_C0_I, calib_.cam0, landmarks[i], xy, uv);
         if (!vis || (track_of[i] && u(rng_) < cfg_.track_end_probability)) {
           track_of[i] = 0;
@@ -180,7 +180,7 @@ class Simulator {
         FeatureObservation o;
         o.id = track_of[i];
         o.age = ++age[i];
-        Eigen::Vector2d xy0, uv0, xy1, uv1;
+        Eigen::Vector2d xy0 = Eigen::Vector2d::Zero(), uv0 = xy0, xy1 = xy0, uv1 = xy0;
         project(T_C0_I, calib_.cam0, landmarks[i], xy0, uv0);
         o.xy0_norm = xy0 + sn * Eigen::Vector2d(n(rng_), n(rng_));
         o.uv0_px = uv0;
