@@ -27,6 +27,7 @@ GyroBiasConfig GyroBiasConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("static_tilt_change_max_rad", c.static_tilt_change_max_rad, 0.0, 1.0);
   n.readInRange("static_rate_nsigma", c.static_rate_nsigma, 0.0, 100.0);
   n.readInRange("static_rate_tol_radps", c.static_rate_tol_radps, 0.0, 10.0);
+  n.readInRange("static_min_bias_sigma_radps", c.static_min_bias_sigma_radps, 0.0, 1.0);
   n.readInRange("static_sigma_min_radps", c.static_sigma_min_radps, 1e-6, 1.0);
   n.readInRange("initial_bias_sigma_radps", c.initial_bias_sigma_radps, 1e-6, 10.0);
   n.readInRange("initial_tilt_sigma_rad", c.initial_tilt_sigma_rad, 1e-6, 3.2);
@@ -34,6 +35,7 @@ GyroBiasConfig GyroBiasConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("converged_sigma_radps", c.converged_sigma_radps, 1e-6, 10.0);
   n.readInRange("max_gap_s", c.max_gap_s, 1e-4, 100.0);
   n.read("marginalize_yaw", c.marginalize_yaw);
+  n.read("paper_zero_q3", c.paper_zero_q3);
   n.finish();
   return c;
 }

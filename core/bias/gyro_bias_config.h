@@ -29,12 +29,14 @@ struct GyroBiasConfig {
   /// datasheet density (1.7e-4 rad/s/sqrt(Hz)) ignores the rotor vibration
   /// that dominates the real EuRoC gyro (per-sample std 0.01-0.1 rad/s).
   double gyro_noise_scale = 20.0;
-  /// Multiplies ImuCalibration::gyro_random_walk.
-  double bias_walk_scale = 5.0;
-  /// Floor of the accelerometer measurement std (per axis, per sample). The
-  /// std actually used is max(floor, std of the accelerometer over the
-  /// detector window), so vibration and motion lower the update's weight.
-  double acc_sigma_min_mps2 = 0.3;
+  /// Multiplies ImuCalibration::gyro_random_walk (1: the datasheet value;
+  /// larger values made the real-data estimate noisier, docs/bias.md).
+  double bias_walk_scale = 1.0;
+  /// Floor of the accelerometer measurement std (per axis, per sample), about
+  /// the rotor-vibration std measured in EuRoC flight (~1 m/s^2). The std
+  /// actually used is max(floor, mean per-axis accelerometer std over the
+  /// detector window), so stronger vibration and motion lower the weight.
+  double acc_sigma_min_mps2 = 1.0;
 
   // ---- gate for the gravity update (on short moving averages) ------------
   double lowpass_window_s = 0.1;        ///< moving average for the gate signals
@@ -57,6 +59,11 @@ struct GyroBiasConfig {
   /// cannot see (the accelerometer is blind to it, the gyro std is small).
   double static_rate_nsigma = 4.0;
   double static_rate_tol_radps = 3.0e-3;
+  /// Zero-rate updates stop once every bias std is below this: a platform
+  /// "at rest" may still turn slowly (a MAV on a soft floor, a smoothed
+  /// trajectory), so the zero-rate information is capped and the gravity
+  /// update keeps the horizontal components open to correction.
+  double static_min_bias_sigma_radps = 5.0e-4;
   /// Floor of the per-sample std of the zero-rate measurement (rad/s).
   double static_sigma_min_radps = 2.4e-3;
 
@@ -74,6 +81,9 @@ struct GyroBiasConfig {
   /// after each step (exact marginalization: world yaw is never measured and
   /// does not feed back into tilt). false keeps it (yaw variance grows).
   bool marginalize_yaw = true;
+  /// Paper mode only: apply the paper's q3 := 0 after each step (true, the
+  /// paper). false is a diagnostic that isolates the effect of that reset.
+  bool paper_zero_q3 = true;
 
   static GyroBiasConfig fromYaml(const ConfigNode& node);
 };

@@ -106,6 +106,7 @@ SampleResult GyroBiasCorrector::addImu(const ImuSample& s) {
     last_warning_ = os.str();
     window_.clear();
     window_.push(s);
+    in_rest_ = rest_blocked_ = false;
     restartAttitude(s.acc_mps2, dt);
     last_t_ns_ = s.t_ns;
     last_gyro_radps_ = s.gyro_radps;
@@ -122,10 +123,32 @@ SampleResult GyroBiasCorrector::addImu(const ImuSample& s) {
   // Zero-rate detector: the platform is at rest when the gyro and the
   // accelerometer scatter little and the gravity direction did not move
   // across the window (robust to rotor vibration, which is zero-mean).
-  if (cfg_.static_update && st.full && (st.gyro_std_radps.array() < cfg_.static_gyro_std_max_radps).all() &&
-      (st.acc_std_mps2.array() < cfg_.static_acc_std_max_mps2).all() &&
-      st.tilt_change_rad < cfg_.static_tilt_change_max_rad && rateAgreesWithBias(st)) {
-    staticUpdate(s.gyro_radps, st.gyro_std_radps.cwiseMax(cfg_.static_sigma_min_radps));
+  const bool window_still = st.full && (st.gyro_std_radps.array() < cfg_.static_gyro_std_max_radps).all() &&
+                            (st.acc_std_mps2.array() < cfg_.static_acc_std_max_mps2).all();
+  bool at_rest = cfg_.static_update && window_still && st.tilt_change_rad < cfg_.static_tilt_change_max_rad &&
+                 rateAgreesWithBias(st);
+  if (rest_blocked_) {
+    // Re-arm only on clear motion (the window tests flicker near their limits).
+    if (!window_still || st.tilt_change_rad >= 2.0 * cfg_.static_tilt_change_max_rad) rest_blocked_ = false;
+    at_rest = false;
+  } else if (!at_rest) {
+    in_rest_ = false;
+  } else if (!in_rest_) {
+    in_rest_ = true;
+    rest_anchor_acc_ = st.acc_mean_mps2;
+  } else {
+    const double drift =
+        std::atan2(rest_anchor_acc_.cross(st.acc_mean_mps2).norm(), rest_anchor_acc_.dot(st.acc_mean_mps2));
+    if (drift >= cfg_.static_tilt_change_max_rad) {
+      in_rest_ = false;
+      rest_blocked_ = true;
+      at_rest = false;
+    }
+  }
+  if (at_rest) {
+    // Rest is detected (and counted) always; its information is capped.
+    if (biasCovariance().diagonal().cwiseMax(0.0).cwiseSqrt().maxCoeff() >= cfg_.static_min_bias_sigma_radps)
+      staticUpdate(s.gyro_radps, st.gyro_std_radps.cwiseMax(cfg_.static_sigma_min_radps));
     ++counters_.static_updates;
     last_static_ = true;
   }
@@ -299,7 +322,14 @@ void GyroBiasCorrector::afterStep() {
     // the (unobservable) yaw does not wander; renormalize, and carry the
     // covariance through the same map so it stays consistent with the state.
     Eigen::Matrix4d J;
-    q_ = zeroQ3AndNormalize(q_, &J);
+    if (cfg_.paper_zero_q3) {
+      q_ = zeroQ3AndNormalize(q_, &J);
+    } else {
+      // Diagnostic: only renormalize (the additive update leaves the sphere).
+      const double n = q_.norm();
+      q_ /= n;
+      J = (Eigen::Matrix4d::Identity() - q_ * q_.transpose()) / n;
+    }
     Matrix7d Jx = Matrix7d::Identity();
     Jx.topLeftCorner<4, 4>() = J;
     P7_ = Jx * P7_ * Jx.transpose();

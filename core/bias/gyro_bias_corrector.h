@@ -123,6 +123,11 @@ class GyroBiasCorrector {
   GyroBiasEstimate estimate_;
   GyroBiasCounters counters_;
   bool last_static_ = false;
+  // Rest phase: the gravity direction when it began. A slow steady rotation
+  // passes the window tests; its tilt keeps growing against this anchor.
+  bool in_rest_ = false;
+  bool rest_blocked_ = false;  ///< anchor violated: no rest until motion is seen
+  Eigen::Vector3d rest_anchor_acc_ = Eigen::Vector3d::Zero();
   bool last_gravity_ = false;
   std::string last_warning_;
 };

@@ -35,6 +35,7 @@ void MotionWindow::push(const ImuSample& s) {
   st.gyro_mean_radps = gs * inv;
   st.gyro_std_radps = (gq * inv - st.gyro_mean_radps.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
   const Eigen::Vector3d a_mean = as * inv;
+  st.acc_mean_mps2 = a_mean;
   st.acc_std_mps2 = (aq * inv - a_mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
   if (a_first.norm() > 0 && a_second.norm() > 0) {
     st.tilt_change_rad = std::atan2(a_first.cross(a_second).norm(), a_first.dot(a_second));

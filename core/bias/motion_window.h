@@ -16,6 +16,7 @@ struct MotionStats {
   Eigen::Vector3d gyro_mean_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_std_radps = Eigen::Vector3d::Zero();  ///< per axis, static window
   Eigen::Vector3d acc_std_mps2 = Eigen::Vector3d::Zero();    ///< per axis, static window
+  Eigen::Vector3d acc_mean_mps2 = Eigen::Vector3d::Zero();   ///< static window
   double tilt_change_rad = 0.0;                              ///< angle between mean acc of the window's two halves
   Eigen::Vector3d acc_lp_mps2 = Eigen::Vector3d::Zero();     ///< short moving average
   Eigen::Vector3d gyro_lp_radps = Eigen::Vector3d::Zero();   ///< short moving average

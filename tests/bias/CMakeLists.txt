@@ -1,3 +1,4 @@
 lmsckf_gtest(NAME test_bias
   SOURCES test_attitude_kinematics.cpp test_gyro_bias_corrector.cpp test_bias_config.cpp test_bias_real_data.cpp
-  DEPS lmsckf_bias lmsckf_dataset)
+          test_bias_synthetic.cpp
+  DEPS lmsckf_bias lmsckf_dataset lmsckf_synth)

@@ -36,7 +36,8 @@ TEST(GyroBiasCorrector, StaticStreamConvergesOnAllAxesInBothModes) {
     cfg.mode = mode;
     const GyroBiasCorrector c = run(cfg, imu);
     const Eigen::Vector3d err = c.estimate().bias_radps - spec.bias_radps;
-    EXPECT_LT(err.cwiseAbs().maxCoeff(), 3e-4) << toString(mode) << " err " << err.transpose();
+    // static_min_bias_sigma_radps (5e-4) caps the zero-rate information.
+    EXPECT_LT(err.cwiseAbs().maxCoeff(), 1e-3) << toString(mode) << " err " << err.transpose();
     EXPECT_TRUE(c.estimate().valid);
     EXPECT_GT(c.counters().staticDutyCycle(), 0.8);
     EXPECT_GT(c.counters().gateDutyCycle(), 0.9);
@@ -105,6 +106,19 @@ TEST(GyroBiasCorrector, SteadyTurnAboutGravityIsNotMistakenForRest) {
   EXPECT_LT((c.estimate().bias_radps - spec.bias_radps).cwiseAbs().maxCoeff(), 1e-3);
 }
 
+TEST(GyroBiasCorrector, SlowTurnAboutAHorizontalAxisEndsTheRestPhase) {
+  // 0.012 rad/s about a horizontal axis: each 0.5 s window looks still (tilt
+  // change between its halves 3 mrad < 4 mrad), but the gravity direction
+  // drifts against the rest phase's anchor, so the zero-rate update stops.
+  SyntheticImuSpec spec;
+  spec.duration_s = 10.0;
+  spec.rate_I = [](double) { return Eigen::Vector3d(0.012, 0, 0); };
+  const auto imu = makeSyntheticImu(spec);
+  GyroBiasCorrector c;
+  for (const auto& s : imu) c.addImu(s);
+  EXPECT_LT(c.counters().static_updates, 200u);  // at most ~1 s of 9.5 s
+}
+
 TEST(GyroBiasCorrector, GateRejectsLargeSpecificForceAndFastRotation) {
   SyntheticImuSpec spec;
   spec.duration_s = 4.0;
@@ -137,7 +151,7 @@ TEST(GyroBiasCorrector, GapsAreCountedAndNotIntegrated) {
   EXPECT_EQ(gaps, 1);
   EXPECT_EQ(c.counters().gaps, 1u);
   EXPECT_NE(c.lastWarning().find("gap"), std::string::npos);
-  EXPECT_LT((c.estimate().bias_radps - spec.bias_radps).cwiseAbs().maxCoeff(), 5e-4);
+  EXPECT_LT((c.estimate().bias_radps - spec.bias_radps).cwiseAbs().maxCoeff(), 1e-3);
 }
 
 TEST(GyroBiasCorrector, OutOfOrderAndNonFiniteSamplesAreDroppedAndCounted) {
@@ -168,7 +182,7 @@ TEST(GyroBiasCorrector, OutOfOrderAndNonFiniteSamplesAreDroppedAndCounted) {
   EXPECT_EQ(c.counters().dropped_non_finite, 2u);
   EXPECT_EQ(c.counters().samples_in, imu.size() + 4);
   EXPECT_TRUE(c.estimate().bias_radps.allFinite());
-  EXPECT_LT((c.estimate().bias_radps - spec.bias_radps).cwiseAbs().maxCoeff(), 3e-4);
+  EXPECT_LT((c.estimate().bias_radps - spec.bias_radps).cwiseAbs().maxCoeff(), 1e-3);
 }
 
 TEST(GyroBiasCorrector, CompensateRemovesTheEstimatedBias) {
