@@ -51,7 +51,8 @@ struct GyroBiasConfig {
   double static_acc_std_max_mps2 = 1.5;     ///< per-axis accelerometer std
   /// Angle between the mean accelerometer direction of the window's two
   /// halves: the strongest test that the platform does not rotate while its
-  /// rotors vibrate (the MAV on the floor with motors running).
+  /// rotors vibrate (the MAV on the floor with motors running). The same bound
+  /// applies to the drift from the direction at the start of a rest phase.
   double static_tilt_change_max_rad = 0.004;
   /// The window's mean rate must agree with the current bias estimate:
   /// |mean_i - b_i| < static_rate_nsigma * sqrt(P_ii + std_i^2/N) + static_rate_tol_radps.
