@@ -139,6 +139,28 @@ TEST(MsckfInitialization, UsesTheBiasCorrectorEstimate) {
   }
 }
 
+TEST(MsckfInitialization, GyroBiasFusionModes) {
+  // A large gyro bias (0.03 rad/s) and a short still window: the still-window
+  // mean is a poorer bias than the corrector's (truth + 2e-4, sigma 3e-4).
+  test::SimConfig sc;
+  sc.duration_s = 12.0;
+  sc.still_s = 1.2;
+  sc.b_g = Eigen::Vector3d(0.03, -0.02, 0.025);
+  GyroBiasEstimate b;
+  b.bias_radps = sc.b_g + Eigen::Vector3d(2e-4, -2e-4, 1e-4);
+  b.covariance_radps2 = Eigen::Matrix3d::Identity() * 9e-8;
+  b.valid = true;
+  for (const GyroBiasFusion mode : {GyroBiasFusion::kOff, GyroBiasFusion::kInitial, GyroBiasFusion::kContinuous}) {
+    MsckfConfig cfg;
+    cfg.gyro_bias_fusion = mode;
+    const InitRun r = runStatic(sc, cfg, b, 20.0);
+    std::printf("gyro_bias_fusion %-10s: max position error %.4f m\n", toString(mode).c_str(), r.max_pos_err_m);
+    ASSERT_TRUE(r.initialized);
+    EXPECT_EQ(r.status.divergences, 0);
+    EXPECT_LT(r.max_pos_err_m, 0.1);
+  }
+}
+
 TEST(MsckfInitialization, ConfigFromYaml) {
   const MsckfConfig c = MsckfConfig::fromYaml(
       ConfigNode::parse("max_clones: 12\ngyro_bias_fusion: continuous\nobservability_constraint: false\n"));
