@@ -1,6 +1,7 @@
 #include "eval/evaluate.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "common/error.h"
 
@@ -37,6 +38,12 @@ SequenceEvaluation evaluateSequence(const std::string& name, const Trajectory& e
   const std::vector<double> s = pathLengths(assoc.pairs);
   r.gt_path_length_m = s.empty() ? 0.0 : s.back();
   r.est_max_displacement_m = maxDisplacementFromStart(est);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const PosePair& p : assoc.pairs) centroid += p.gt.p_W_B;
+  centroid /= static_cast<double>(assoc.pairs.size());
+  double sq = 0.0;
+  for (const PosePair& p : assoc.pairs) sq += (p.gt.p_W_B - centroid).squaredNorm();
+  r.gt_position_spread_m = std::sqrt(sq / static_cast<double>(assoc.pairs.size()));
   return r;
 }
 

@@ -30,6 +30,10 @@ struct SequenceEvaluation {
   /// max |p_est,k - p_est,0| over the whole estimate, no alignment: for static
   /// sequences, where alignment is undefined and drift is the metric.
   double est_max_displacement_m = 0.0;
+  /// RMS distance of the associated GT positions from their centroid [m].
+  /// Below ~0.2 m the alignment (a yaw, a rotation) is barely determined by
+  /// positions and the rotation error reflects the alignment, not the estimate.
+  double gt_position_spread_m = 0.0;
   std::vector<PosePair> aligned_pairs;  ///< estimate aligned to GT (for plots)
 };
 

@@ -110,6 +110,7 @@ TEST(Evaluate, FullSequenceAndMarkdown) {
   EXPECT_NEAR(r.ate.translation_m.rmse, 0.03, 0.03 * 0.05);
   EXPECT_GT(r.coverage.fraction, 0.99);
   EXPECT_GT(r.gt_path_length_m, 10.0);
+  EXPECT_GT(r.gt_position_spread_m, 1.0);
   ASSERT_EQ(r.rpe.size(), 3u);
   EXPECT_GT(r.rpe[0].translation_m.count, 0u);
 

@@ -177,6 +177,12 @@ int run(int argc, char** argv) {
       std::cerr << "lmsckf_eval: " << j.name << ": " << (r.est_poses - r.pairs) << " of " << r.est_poses
                 << " estimates have no ground truth within tolerance (ignored)\n";
     }
+    if (opt.alignment != AlignmentMode::kNone && r.gt_position_spread_m < 0.2) {
+      std::cerr << "lmsckf_eval: " << j.name << ": warning: ground truth spreads only " << r.gt_position_spread_m
+                << " m (RMS): the " << toString(opt.alignment)
+                << " alignment is ill-determined, rotation errors are not meaningful (use --align none and the "
+                   "drift column for static sequences)\n";
+    }
     if (!aligned_prefix.empty()) writeAligned(aligned_prefix, r);
   }
   writeAteMarkdown(std::cout, results, opt.alignment);
