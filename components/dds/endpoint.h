@@ -126,6 +126,8 @@ class Reader {
   uint64_t received() const { return listener_.received; }
   /// Samples the middleware reports lost (best-effort gaps).
   uint64_t lost() const { return listener_.lost; }
+  /// Samples whose callback threw (bad content).
+  uint64_t rejected() const { return listener_.rejected; }
   const std::string& topicName() const { return topic_name_; }
 
  private:
@@ -135,7 +137,15 @@ class Reader {
       while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         ++received;
-        if (callback) callback(msg, info);
+        // An exception must not unwind into Fast DDS' thread (terminate):
+        // report it and drop the sample.
+        try {
+          if (callback) callback(msg, info);
+        } catch (const std::exception& e) {
+          ++rejected;
+          std::cerr << "[dds] " << reader->get_topicdescription()->get_name() << ": sample dropped: " << e.what()
+                    << "\n";
+        }
       }
     }
     void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
@@ -152,6 +162,7 @@ class Reader {
     MatchCounter counter;
     std::atomic<uint64_t> received{0};
     std::atomic<uint64_t> lost{0};
+    std::atomic<uint64_t> rejected{0};
   };
   Participant& participant_;
   std::string topic_name_;

@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
+#include <opencv2/core/utility.hpp>
 #include <thread>
 
 #include "dds/cli_helpers.h"
@@ -27,6 +28,7 @@ using lmsckf::StereoImages;
 
 int run(int argc, char** argv) {
   ldds::blockShutdownSignals();
+  cv::setNumThreads(0);  // as lmsckf_run: one core per stage process, same arithmetic
   ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "feature_tracker");
   const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
   const int max_wait_ms = std::stoi(ldds::takeOption(opt.extra, "--max-wait-ms", "200"));

@@ -33,6 +33,7 @@ int run(int argc, char** argv) {
   ldds::Writer<sensor_msgs::msg::Imu> out_imu(participant, opt.topic(ldds::topic::kImuCompensated), opt.sensorQos(400));
   std::mutex m;
   uint64_t dropped = 0, tick = 0;
+  bool warned_stamp = false;
   const std::string imu_topic = opt.topic(ldds::topic::kImu);
   ldds::Reader<sensor_msgs::msg::Imu> reader(
       participant, imu_topic, opt.sensorQos(400), [&](const sensor_msgs::msg::Imu& msg, const ldds::fdds::SampleInfo&) {
@@ -54,7 +55,17 @@ int run(int argc, char** argv) {
           std::cerr << "gyro_bias_corrector: " << corrector.lastWarning() << "\n";
           return;
         }
-        out_bias.write(ldds::toGyroBiasMsg(corrector.estimate(), "imu0"));
+        // The estimate is the one after this sample; stamp it so (consumers
+        // wait for the estimate of the last sample before each frame).
+        lmsckf::GyroBiasEstimate e = corrector.estimate();
+        if (e.t_ns != s.t_ns) {
+          if (!warned_stamp)
+            std::cerr << "gyro_bias_corrector: estimate stamp " << e.t_ns << " != sample stamp " << s.t_ns
+                      << ": using the sample's\n";
+          warned_stamp = true;
+          e.t_ns = s.t_ns;
+        }
+        out_bias.write(ldds::toGyroBiasMsg(e, "imu0"));
         out_imu.write(ldds::toImuMsg(corrector.compensate(s), "imu0"));
         status.countOut();
         status.setState(!corrector.initialized()     ? "initializing"

@@ -6,6 +6,7 @@
 #include <deque>
 #include <iostream>
 #include <mutex>
+#include <opencv2/core/utility.hpp>
 #include <thread>
 
 #include "dds/cli_helpers.h"
@@ -21,6 +22,7 @@ using sensor_msgs::msg::Image;
 
 int run(int argc, char** argv) {
   ldds::blockShutdownSignals();
+  cv::setNumThreads(0);  // as lmsckf_run: one core per stage process, same arithmetic
   ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "stereo_enhancer");
   ldds::rejectUnknown(opt.extra);
   // The combined parameter file of lmsckf_run (launch_cfg/params/pipeline.yaml):

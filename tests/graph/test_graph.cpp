@@ -1,0 +1,249 @@
+// The component graph as separate processes on one host:
+//  * lossless replay of a short synthetic clip through the four components
+//    gives the trajectory of lmsckf_run on the same clip (<= 1 mm per pose);
+//  * a listener that joins after the run still receives odometry
+//    (transient-local durability).
+// Every process gets this test's own domain id (from the pid) and the
+// shared-memory-only transport, so parallel ctest runs cannot cross-talk.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/test_paths.h"
+#include "dds/conversions.h"
+#include "dds/endpoint.h"
+#include "dds/participant.h"
+#include "dds/topics.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kBin = LMSCKF_BIN_DIR;
+const std::string kSrc = LMSCKF_SOURCE_DIR;
+
+struct Child {
+  pid_t pid = -1;
+  std::string name;
+};
+
+Child spawn(const std::string& name, std::vector<std::string> args, const std::string& log) {
+  args.insert(args.begin(), kBin + "/" + name);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  Child c;
+  c.name = name;
+  if (posix_spawn(&c.pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) c.pid = -1;
+  posix_spawn_file_actions_destroy(&fa);
+  return c;
+}
+
+/// Waits for the child; SIGKILL after `timeout`. Returns the exit status (-1: killed/failed).
+int waitChild(const Child& c, std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  for (;;) {
+    const pid_t r = waitpid(c.pid, &status, WNOHANG);
+    if (r == c.pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (std::chrono::steady_clock::now() > end) {
+      kill(c.pid, SIGKILL);
+      waitpid(c.pid, &status, 0);
+      return -1;
+    }
+    // Polling a child's exit: waitpid has no timeout variant.
+    usleep(20000);
+  }
+}
+
+void stop(const Child& c) {
+  if (c.pid > 0) {
+    kill(c.pid, SIGINT);
+    waitChild(c, std::chrono::seconds(10));
+  }
+}
+
+std::map<long long, std::vector<double>> readTum(const std::string& file) {
+  std::map<long long, std::vector<double>> out;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double t = 0;
+    std::vector<double> v(7);
+    ss >> t;
+    for (double& x : v) ss >> x;
+    if (ss) out[std::llround(t * 1e6)] = v;  // microsecond key
+  }
+  return out;
+}
+
+std::string slurp(const std::string& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Graph : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (const char* exe :
+         {"lmsckf_stereo_enhancer", "lmsckf_feature_tracker", "lmsckf_gyro_bias_corrector", "lmsckf_msckf_backend",
+          "lmsckf_replay", "lmsckf_odom_listener", "lmsckf_run", "lmsckf_synth"})
+      if (!fs::exists(kBin + "/" + exe)) GTEST_SKIP() << exe << " not built";
+    dir_ = fs::temp_directory_path() / ("lmsckf_graph_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+    domain_ = std::to_string(1 + getpid() % 232);
+    clip_ = (dir_ / "clip").string();
+    params_ = kSrc + "/launch_cfg/params/pipeline.yaml";
+    // A short clip (3 s) keeps the test at seconds; the synthetic generator is deterministic.
+    const Child synth = spawn(
+        "lmsckf_synth", {"--builtin", "demo", "--out", clip_, "--duration", "3", "--difficulty", "easy", "--force"},
+        (dir_ / "synth.log").string());
+    ASSERT_EQ(waitChild(synth, std::chrono::seconds(120)), 0) << slurp((dir_ / "synth.log").string());
+  }
+  void TearDown() override {
+    for (const Child& c : children_) stop(c);
+    if (!HasFailure() && !dir_.empty()) fs::remove_all(dir_);
+  }
+  std::vector<std::string> common(const std::string& name) {
+    return {"--domain", domain_, "--transport", "shm", "--params", params_, "--name", name};
+  }
+  void startComponents() {
+    for (const char* c : {"stereo_enhancer", "gyro_bias_corrector", "feature_tracker", "msckf_backend"}) {
+      std::vector<std::string> args = common(c);
+      if (std::string(c) != "stereo_enhancer") {
+        args.push_back("--calib");
+        args.push_back(clip_);
+      }
+      // Releases the last frame (no IMU after it) well before the replay's 5 s ack timeout;
+      // mid-stream, lossless pacing never relies on it (the next IMU sample is already published).
+      if (std::string(c) == "feature_tracker" || std::string(c) == "msckf_backend") {
+        args.push_back("--max-wait-ms");
+        args.push_back("1000");
+      }
+      children_.push_back(spawn(std::string("lmsckf_") + c, args, (dir_ / (std::string(c) + ".log")).string()));
+      ASSERT_GT(children_.back().pid, 0);
+    }
+  }
+  fs::path dir_;
+  std::string domain_, clip_, params_;
+  std::vector<Child> children_;
+};
+
+TEST_F(Graph, LosslessReplayReproducesLmsckfRunAndLateListenerGetsOdometry) {
+  const std::string ref = (dir_ / "ref.tum").string();
+  const Child run = spawn("lmsckf_run", {"--dataset", clip_, "--config", params_, "--out", ref, "--quiet"},
+                          (dir_ / "run.log").string());
+  ASSERT_EQ(waitChild(run, std::chrono::seconds(120)), 0) << slurp((dir_ / "run.log").string());
+  const auto expected = readTum(ref);
+  ASSERT_GT(expected.size(), 10u) << "lmsckf_run produced too few poses to compare";
+
+  startComponents();
+  const std::string got = (dir_ / "graph.tum").string();
+  const Child listener = spawn(
+      "lmsckf_odom_listener",
+      {"--domain", domain_, "--transport", "shm", "--tum", got, "--count", std::to_string(expected.size()), "--quiet"},
+      (dir_ / "listener.log").string());
+  const Child replay =
+      spawn("lmsckf_replay",
+            {"--domain", domain_, "--transport", "shm", "--dataset", clip_, "--rate", "lossless", "--wait-for",
+             "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend", "--no-progress"},
+            (dir_ / "replay.log").string());
+  EXPECT_EQ(waitChild(replay, std::chrono::seconds(150)), 0) << slurp((dir_ / "replay.log").string());
+  EXPECT_EQ(waitChild(listener, std::chrono::seconds(20)), 0) << slurp((dir_ / "listener.log").string());
+  const std::string replay_log = slurp((dir_ / "replay.log").string());
+  EXPECT_NE(replay_log.find("dropped 0"), std::string::npos) << replay_log;
+
+  const auto actual = readTum(got);
+  ASSERT_EQ(actual.size(), expected.size());
+  double worst_m = 0.0;
+  for (const auto& [t_us, e] : expected) {
+    const auto it = actual.find(t_us);
+    ASSERT_NE(it, actual.end()) << "pose at t=" << t_us << " us missing from the graph's trajectory";
+    const double d = std::sqrt(std::pow(it->second[0] - e[0], 2) + std::pow(it->second[1] - e[1], 2) +
+                               std::pow(it->second[2] - e[2], 2));
+    worst_m = std::max(worst_m, d);
+  }
+  std::cout << "graph vs lmsckf_run: " << expected.size() << " poses, max position difference " << worst_m * 1e3
+            << " mm\n";
+  EXPECT_LE(worst_m, 1e-3);
+
+  // A listener joining after the run still gets odometry (transient local).
+  const std::string late = (dir_ / "late.tum").string();
+  const Child late_listener = spawn(
+      "lmsckf_odom_listener", {"--domain", domain_, "--transport", "shm", "--tum", late, "--count", "1", "--quiet"},
+      (dir_ / "late.log").string());
+  EXPECT_EQ(waitChild(late_listener, std::chrono::seconds(20)), 0) << slurp((dir_ / "late.log").string());
+  const auto late_poses = readTum(late);
+  ASSERT_FALSE(late_poses.empty());
+  EXPECT_TRUE(expected.count(late_poses.rbegin()->first)) << "late listener got a pose not in the trajectory";
+}
+
+TEST_F(Graph, TrackerAndBackendKeepGoingWhenTheEnhancerStopsAndRestarts) {
+  namespace ldds = lmsckf::dds;
+  using namespace std::chrono_literals;
+  ldds::ParticipantConfig pc;
+  pc.domain_id = std::stoi(domain_);
+  pc.transport = ldds::TransportMode::kShmOnly;
+  ldds::Participant participant(pc);
+  std::mutex m;
+  std::condition_variable cv;
+  size_t poses = 0;
+  ldds::Reader<nav_msgs::msg::Odometry> odom(participant, ldds::rosTopic(ldds::topic::kOdometry),
+                                             ldds::StreamQos::estimate(10),
+                                             [&](const nav_msgs::msg::Odometry&, const ldds::fdds::SampleInfo&) {
+                                               std::lock_guard<std::mutex> lock(m);
+                                               ++poses;
+                                               cv.notify_all();
+                                             });
+  startComponents();
+  // Real time, looped so that the run outlasts the restart.
+  children_.push_back(spawn("lmsckf_replay",
+                            {"--domain", domain_, "--transport", "shm", "--dataset", clip_, "--rate", "realtime",
+                             "--loop", "4", "--wait-for",
+                             "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend", "--no-progress"},
+                            (dir_ / "replay.log").string()));
+  auto waitPoses = [&](size_t n, std::chrono::seconds t) {
+    std::unique_lock<std::mutex> lock(m);
+    return cv.wait_for(lock, t, [&] { return poses >= n; });
+  };
+  ASSERT_TRUE(waitPoses(5, 60s)) << "no odometry before the restart; backend log:\n"
+                                 << slurp((dir_ / "msckf_backend.log").string());
+  // Stop the enhancer (it is children_[0]) and start it again.
+  kill(children_[0].pid, SIGKILL);
+  waitChild(children_[0], 10s);
+  size_t before;
+  {
+    std::lock_guard<std::mutex> lock(m);
+    before = poses;
+  }
+  children_[0] = spawn("lmsckf_stereo_enhancer", common("stereo_enhancer"), (dir_ / "stereo_enhancer2.log").string());
+  ASSERT_TRUE(waitPoses(before + 5, 60s)) << "no odometry after the enhancer restart; tracker log:\n"
+                                          << slurp((dir_ / "feature_tracker.log").string());
+  // Tracker and backend survived the gap.
+  for (size_t i = 1; i < 4; ++i) EXPECT_EQ(waitpid(children_[i].pid, nullptr, WNOHANG), 0) << children_[i].name;
+}
+
+}  // namespace
