@@ -1,11 +1,43 @@
 #!/usr/bin/env bash
-# The main job (README): build, then run on the embedded default data.
+# The main job (README's first command): build, make (or reuse) the embedded
+# synthetic low-light clip, run the four-process L-MSCKF graph on it over DDS
+# with the replay in real time, then print the trajectory error and the
+# odometry latency. Everything it writes goes to out/demo/.
+#   tools/demo.sh [--rate realtime|lossless|<k>x] [--duration S]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+rate=realtime
+duration=30
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --rate) rate=$2; shift 2 ;;
+    --duration) duration=$2; shift 2 ;;
+    *) echo "usage: tools/demo.sh [--rate realtime|lossless|<k>x] [--duration S]" >&2; exit 2 ;;
+  esac
+done
+
 tools/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DLMSCKF_UNITS= > build.configure.log 2>&1 || {
   cat build.configure.log
   exit 1
 }
 cmake --build build -j2
-build/bin/lmsckf_dataset_info tests/data/euroc_v101_excerpt
+
+out=out/demo
+clip=$out/clip_${duration}s
+mkdir -p "$out"
+if [ ! -f "$clip/mav0/light_profile.csv" ]; then
+  echo "== making the embedded synthetic clip (built-in 'demo' trajectory, difficult light, ${duration} s)"
+  build/bin/lmsckf_synth --builtin demo --difficulty difficult --duration "$duration" --seed 7 --out "$clip" --force
+fi
+build/bin/lmsckf_dataset_info "$clip" | tail -n 4
+
+echo "== running the graph (replay at '$rate'): enhancer, gyro-bias corrector, tracker, MSCKF backend, listener"
+rm -f "$out/odometry.tum"
+build/bin/lmsckf_launch launch_cfg/one_host.yaml --set dataset="$clip" --set rate="$rate" --set tum="$out/odometry.tum" \
+  2>&1 | tee "$out/graph.log" | grep -E "^\[(replay|odom_listener)\]" | grep -vE "\r" || true
+
+echo "== trajectory error of the graph's odometry against the ground truth"
+build/bin/lmsckf_eval --est "$out/odometry.tum" --gt "$clip" --name demo --align posyaw
+echo "== latency (image stamp -> odometry receipt), from the listener"
+grep -E "latency|rate" "$out/graph.log" | grep odom_listener | tail -n 3 || true
