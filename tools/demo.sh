@@ -34,10 +34,16 @@ build/bin/lmsckf_dataset_info "$clip" | tail -n 4
 
 echo "== running the graph (replay at '$rate'): enhancer, gyro-bias corrector, tracker, MSCKF backend, listener"
 rm -f "$out/odometry.tum"
+# Progress lines of the replay and the listener's running latency stay on the
+# terminal; the full prefixed log of every process goes to out/demo/graph.log.
 build/bin/lmsckf_launch launch_cfg/one_host.yaml --set dataset="$clip" --set rate="$rate" --set tum="$out/odometry.tum" \
-  2>&1 | tee "$out/graph.log" | grep -E "^\[(replay|odom_listener)\]" | grep -vE "\r" || true
+  > "$out/graph.log" 2>&1 &
+launch_pid=$!
+trap 'kill -INT $launch_pid 2>/dev/null || true' INT TERM
+tail -n +1 -f "$out/graph.log" --pid=$launch_pid | stdbuf -oL tr '\r' '\n' | grep --line-buffered -E "^\[(replay|odom_listener)\]" || true
+wait $launch_pid
 
 echo "== trajectory error of the graph's odometry against the ground truth"
 build/bin/lmsckf_eval --est "$out/odometry.tum" --gt "$clip" --name demo --align posyaw
-echo "== latency (image stamp -> odometry receipt), from the listener"
-grep -E "latency|rate" "$out/graph.log" | grep odom_listener | tail -n 3 || true
+echo "== summary"
+tr '\r' '\n' < "$out/graph.log" | grep -E "replay summary|odom_listener summary" || true
