@@ -13,12 +13,12 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <condition_variable>
-#include <mutex>
 #include <cmath>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -220,11 +220,11 @@ TEST_F(Graph, TrackerAndBackendKeepGoingWhenTheEnhancerStopsAndRestarts) {
                                              });
   startComponents();
   // Real time, looped so that the run outlasts the restart.
-  children_.push_back(spawn("lmsckf_replay",
-                            {"--domain", domain_, "--transport", "shm", "--dataset", clip_, "--rate", "realtime",
-                             "--loop", "4", "--wait-for",
-                             "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend", "--no-progress"},
-                            (dir_ / "replay.log").string()));
+  children_.push_back(
+      spawn("lmsckf_replay",
+            {"--domain", domain_, "--transport", "shm", "--dataset", clip_, "--rate", "realtime", "--loop", "4",
+             "--wait-for", "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend", "--no-progress"},
+            (dir_ / "replay.log").string()));
   auto waitPoses = [&](size_t n, std::chrono::seconds t) {
     std::unique_lock<std::mutex> lock(m);
     return cv.wait_for(lock, t, [&] { return poses >= n; });
