@@ -73,3 +73,16 @@ function(lmsckf_check_core_has_no_dds dir)
     endforeach()
   endforeach()
 endfunction()
+
+# Adds every sub-folder of the calling folder that has a CMakeLists.txt (one
+# tool, component or test group each), in name order, honouring LMSCKF_UNITS.
+function(lmsckf_add_unit_subdirectories)
+  file(GLOB _children LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT _children)
+  foreach(_c ${_children})
+    get_filename_component(_unit ${_c} NAME)
+    if(IS_DIRECTORY ${_c} AND EXISTS ${_c}/CMakeLists.txt AND (NOT LMSCKF_UNITS OR _unit IN_LIST LMSCKF_UNITS))
+      add_subdirectory(${_c})
+    endif()
+  endforeach()
+endfunction()

@@ -1,10 +1,2 @@
-# Every sub-folder with a CMakeLists.txt is one unit (a tool, a component, a
-# test group); they are added in name order.
-file(GLOB _children LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT _children)
-foreach(_c ${_children})
-  get_filename_component(_unit ${_c} NAME)
-  if(IS_DIRECTORY ${_c} AND EXISTS ${_c}/CMakeLists.txt AND (NOT LMSCKF_UNITS OR _unit IN_LIST LMSCKF_UNITS))
-    add_subdirectory(${_c})
-  endif()
-endforeach()
+# One sub-folder per unit (see lmsckf_add_unit_subdirectories).
+lmsckf_add_unit_subdirectories()
