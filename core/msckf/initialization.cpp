@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace lmsckf::msckf {
 
@@ -13,27 +14,55 @@ StillnessReport detectStill(const std::deque<ImuSample>& imu, int64_t t_end_ns, 
     rep.reason = "waiting for " + std::to_string(config.still_window_s) + " s of IMU data";
     return rep;
   }
+  // The spread is measured on block means (still_block_s, 0.1 s by default),
+  // not on raw samples: rotor vibration on a MAV standing on the ground is
+  // ~1 m/s^2 sample to sample (real EuRoC V1_01) but averages out within a
+  // block, while real motion does not. Block means at rest on V1_01: acc
+  // 0.05-0.11 m/s^2, gyro 0.004-0.008 rad/s; after take-off gyro > 0.1.
+  const int64_t block_ns = std::max<int64_t>(1, toNanoseconds(config.still_block_s));
   Eigen::Vector3d sa = Eigen::Vector3d::Zero(), sg = Eigen::Vector3d::Zero();
-  Eigen::Vector3d sa2 = Eigen::Vector3d::Zero(), sg2 = Eigen::Vector3d::Zero();
-  int n = 0;
+  std::vector<Eigen::Vector3d> block_acc, block_gyro;
+  Eigen::Vector3d ba = Eigen::Vector3d::Zero(), bg = Eigen::Vector3d::Zero();
+  int n = 0, nb = 0;
+  int64_t block = -1;
+  auto closeBlock = [&] {
+    if (nb == 0) return;
+    block_acc.push_back(ba / nb);
+    block_gyro.push_back(bg / nb);
+    ba.setZero();
+    bg.setZero();
+    nb = 0;
+  };
   for (const ImuSample& s : imu) {
     if (s.t_ns <= t_begin || s.t_ns > t_end_ns) continue;
+    const int64_t b = (s.t_ns - t_begin - 1) / block_ns;
+    if (b != block) closeBlock(), block = b;
     sa += s.acc_mps2;
     sg += s.gyro_radps;
-    sa2 += s.acc_mps2.cwiseAbs2();
-    sg2 += s.gyro_radps.cwiseAbs2();
+    ba += s.acc_mps2;
+    bg += s.gyro_radps;
     ++n;
+    ++nb;
   }
+  closeBlock();
   rep.samples = n;
-  if (n < 10) {
+  if (n < 10 || block_acc.size() < 3) {
     rep.reason = "too few IMU samples in the still window";
     return rep;
   }
   rep.enough_data = true;
   rep.mean_acc_mps2 = sa / n;
   rep.mean_gyro_radps = sg / n;
-  rep.acc_std_mps2 = std::sqrt(std::max(0.0, (sa2 / n - rep.mean_acc_mps2.cwiseAbs2()).sum()));
-  rep.gyro_std_radps = std::sqrt(std::max(0.0, (sg2 / n - rep.mean_gyro_radps.cwiseAbs2()).sum()));
+  auto spread = [](const std::vector<Eigen::Vector3d>& v) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (const auto& x : v) m += x;
+    m /= static_cast<double>(v.size());
+    double ss = 0.0;
+    for (const auto& x : v) ss += (x - m).squaredNorm();
+    return std::sqrt(ss / static_cast<double>(v.size()));
+  };
+  rep.acc_std_mps2 = spread(block_acc);
+  rep.gyro_std_radps = spread(block_gyro);
   std::ostringstream why;
   if (rep.acc_std_mps2 > config.still_max_acc_std_mps2)
     why << "moving: acc std " << rep.acc_std_mps2 << " > " << config.still_max_acc_std_mps2 << " m/s^2; ";

@@ -44,6 +44,7 @@ MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("extrinsic_translation_sigma_m", c.extrinsic_translation_sigma_m, 0.0, 1.0);
 
   n.readInRange("still_window_s", c.still_window_s, 0.1, 10.0);
+  n.readInRange("still_block_s", c.still_block_s, 0.0, 1.0);
   n.readInRange("still_max_acc_std_mps2", c.still_max_acc_std_mps2, 1e-4, 10.0);
   n.readInRange("still_max_gyro_std_radps", c.still_max_gyro_std_radps, 1e-5, 1.0);
   n.readInRange("still_max_gyro_mean_radps", c.still_max_gyro_mean_radps, 1e-4, 2.0);

@@ -51,8 +51,9 @@ struct MsckfConfig {
 
   // --- Static initialization ---------------------------------------------
   double still_window_s = 1.0;                ///< IMU span the still detector looks at
-  double still_max_acc_std_mps2 = 0.15;       ///< per-window accelerometer std (norm over axes)
-  double still_max_gyro_std_radps = 0.03;     ///< per-window gyro std (norm over axes)
+  double still_block_s = 0.1;                 ///< spreads are of block means this long (vibration averages out)
+  double still_max_acc_std_mps2 = 0.15;       ///< spread of the accelerometer block means (norm over axes)
+  double still_max_gyro_std_radps = 0.03;     ///< spread of the gyro block means (norm over axes)
   double still_max_gyro_mean_radps = 0.2;     ///< larger mean rate = rotating, not bias
   double still_max_gravity_error_mps2 = 0.5;  ///< | |mean acc| - g |
   double init_sigma_roll_pitch_rad = 0.01;

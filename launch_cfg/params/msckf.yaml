@@ -35,6 +35,7 @@ extrinsic_translation_sigma_m: 0.01
 
 # Static initialization from a detected still window
 still_window_s: 1.0
+still_block_s: 0.1
 still_max_acc_std_mps2: 0.15
 still_max_gyro_std_radps: 0.03
 still_max_gyro_mean_radps: 0.2

@@ -1,1 +1,1 @@
-lmsckf_gtest(NAME test_pipeline SOURCES test_pipeline.cpp DEPS lmsckf_pipeline lmsckf_synth)
+lmsckf_gtest(NAME test_pipeline SOURCES test_pipeline.cpp test_real_static.cpp DEPS lmsckf_pipeline lmsckf_synth)
