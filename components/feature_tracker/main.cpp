@@ -18,6 +18,7 @@
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
+#include "dds/imu_bias_readers.h"
 #include "dds/ordered_inputs.h"
 #include "dds/stereo_pairer.h"
 #include "track/stereo_tracker.h"
@@ -88,43 +89,13 @@ int run(int argc, char** argv) {
   };
   const std::string img0 = opt.topic(pipeline_enhance ? ldds::topic::kCam0Enhanced : ldds::topic::kCam0Raw);
   const std::string img1 = opt.topic(pipeline_enhance ? ldds::topic::kCam1Enhanced : ldds::topic::kCam1Raw);
-  const std::string imu_topic = opt.topic(ldds::topic::kImu);
-  const std::string bias_topic = opt.topic(ldds::topic::kGyroBias);
   ldds::Reader<sensor_msgs::msg::Image> r0(participant, img0, opt.sensorQos(8), onImage(0, img0));
   ldds::Reader<sensor_msgs::msg::Image> r1(participant, img1, opt.sensorQos(8), onImage(1, img1));
-  ldds::Reader<sensor_msgs::msg::Imu> ri(participant, imu_topic, opt.sensorQos(400),
-                                         [&](const sensor_msgs::msg::Imu& msg, const ldds::fdds::SampleInfo&) {
-                                           try {
-                                             const auto s = ldds::fromImuMsg(msg, imu_topic);
-                                             std::lock_guard<std::mutex> lock(m);
-                                             if (!inputs.pushImu(s)) status.countDrop();
-                                             cv.notify_one();
-                                           } catch (const lmsckf::InputError& e) {
-                                             reject(e);
-                                           }
-                                         });
-  std::unique_ptr<ldds::Reader<lmsckf_msgs::msg::GyroBias>> rb;
-  if (use_bias) {
-    rb = std::make_unique<ldds::Reader<lmsckf_msgs::msg::GyroBias>>(
-        participant, bias_topic, opt.sensorQos(400),
-        [&](const lmsckf_msgs::msg::GyroBias& msg, const ldds::fdds::SampleInfo&) {
-          try {
-            const auto b = ldds::fromGyroBiasMsg(msg, bias_topic);
-            std::lock_guard<std::mutex> lock(m);
-            inputs.pushBias(b);
-            cv.notify_one();
-          } catch (const lmsckf::InputError& e) {
-            reject(e);
-          }
-        });
-  }
-  status.setReadyCheck([&] {
-    return r0.matched() > 0 && r1.matched() > 0 && ri.matched() > 0 && (!rb || rb->matched() > 0) && out.matched() > 0;
-  });
+  ldds::ImuBiasReaders<Inputs> imu_bias(participant, opt, use_bias, inputs, m, cv, status, reject);
+  status.setReadyCheck([&] { return r0.matched() > 0 && r1.matched() > 0 && imu_bias.matched() && out.matched() > 0; });
   status.setState("waiting");
-  std::cerr << "feature_tracker: " << img0 << " + " << img1 << " + " << imu_topic
-            << (use_bias ? " + " + bias_topic : std::string(" (no bias)")) << " -> " << out.topicName() << " (domain "
-            << opt.dds.domain_id << ")\n";
+  std::cerr << "feature_tracker: " << img0 << " + " << img1 << " + " << imu_bias.describe() << " -> " << out.topicName()
+            << " (domain " << opt.dds.domain_id << ")\n";
 
   std::thread worker([&] {
     uint64_t frames = 0, forced = 0;

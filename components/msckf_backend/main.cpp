@@ -16,6 +16,7 @@
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
+#include "dds/imu_bias_readers.h"
 #include "dds/ordered_inputs.h"
 #include "msckf/estimator.h"
 
@@ -71,8 +72,6 @@ int run(int argc, char** argv) {
     std::cerr << "msckf_backend: dropped: " << e.what() << "\n";
   };
   const std::string feat_topic = opt.topic(ldds::topic::kFeatures);
-  const std::string imu_topic = opt.topic(ldds::topic::kImu);
-  const std::string bias_topic = opt.topic(ldds::topic::kGyroBias);
   ldds::Reader<lmsckf_msgs::msg::TrackedFeatures> rf(
       participant, feat_topic, opt.sensorQos(20),
       [&](const lmsckf_msgs::msg::TrackedFeatures& msg, const ldds::fdds::SampleInfo&) {
@@ -87,36 +86,10 @@ int run(int argc, char** argv) {
           reject(e);
         }
       });
-  ldds::Reader<sensor_msgs::msg::Imu> ri(participant, imu_topic, opt.sensorQos(400),
-                                         [&](const sensor_msgs::msg::Imu& msg, const ldds::fdds::SampleInfo&) {
-                                           try {
-                                             const auto s = ldds::fromImuMsg(msg, imu_topic);
-                                             std::lock_guard<std::mutex> lock(m);
-                                             if (!inputs.pushImu(s)) status.countDrop();
-                                             cv.notify_one();
-                                           } catch (const lmsckf::InputError& e) {
-                                             reject(e);
-                                           }
-                                         });
-  std::unique_ptr<ldds::Reader<lmsckf_msgs::msg::GyroBias>> rb;
-  if (use_bias) {
-    rb = std::make_unique<ldds::Reader<lmsckf_msgs::msg::GyroBias>>(
-        participant, bias_topic, opt.sensorQos(400),
-        [&](const lmsckf_msgs::msg::GyroBias& msg, const ldds::fdds::SampleInfo&) {
-          try {
-            const auto b = ldds::fromGyroBiasMsg(msg, bias_topic);
-            std::lock_guard<std::mutex> lock(m);
-            inputs.pushBias(b);
-            cv.notify_one();
-          } catch (const lmsckf::InputError& e) {
-            reject(e);
-          }
-        });
-  }
-  status.setReadyCheck([&] { return rf.matched() > 0 && ri.matched() > 0 && (!rb || rb->matched() > 0); });
+  ldds::ImuBiasReaders<Inputs> imu_bias(participant, opt, use_bias, inputs, m, cv, status, reject);
+  status.setReadyCheck([&] { return rf.matched() > 0 && imu_bias.matched(); });
   status.setState("waiting");
-  std::cerr << "msckf_backend: " << feat_topic << " + " << imu_topic
-            << (use_bias ? " + " + bias_topic : std::string(" (no bias)")) << " -> " << out_odom.topicName()
+  std::cerr << "msckf_backend: " << feat_topic << " + " << imu_bias.describe() << " -> " << out_odom.topicName()
             << " (domain " << opt.dds.domain_id << ")\n";
 
   std::thread worker([&] {
