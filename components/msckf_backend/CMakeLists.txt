@@ -1,1 +1,1 @@
-lmsckf_executable(NAME lmsckf_msckf_backend SOURCES main.cpp DEPS lmsckf_dds lmsckf_msckf lmsckf_dataset)
+lmsckf_executable(NAME lmsckf_msckf_backend SOURCES main.cpp DEPS lmsckf_dds lmsckf_pipeline lmsckf_msckf lmsckf_dataset)

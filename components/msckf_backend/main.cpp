@@ -19,6 +19,7 @@
 #include "dds/imu_bias_readers.h"
 #include "dds/ordered_inputs.h"
 #include "msckf/estimator.h"
+#include "pipeline/pipeline_config.h"
 
 namespace {
 namespace ldds = lmsckf::dds;
@@ -35,13 +36,9 @@ int run(int argc, char** argv) {
   // this component reads and validates its own section only.
   const lmsckf::ConfigNode root =
       opt.params_file.empty() ? lmsckf::ConfigNode() : lmsckf::ConfigNode::loadFile(opt.params_file);
-  bool pipeline_enhance = true, pipeline_bias = true;
-  {
-    const lmsckf::ConfigNode p = root.child("pipeline");
-    p.read("enhance", pipeline_enhance);
-    p.read("bias_correction", pipeline_bias);
-    p.finish();
-  }
+  lmsckf::pipeline::PipelineConfig switches;
+  lmsckf::pipeline::PipelineConfig::readSwitches(root, switches);
+  const bool pipeline_bias = switches.bias_correction;
   const bool use_bias = pipeline_bias && !no_bias;
   lmsckf::msckf::Estimator estimator(ldds::calibrationFrom(calib_dir),
                                      lmsckf::msckf::MsckfConfig::fromYaml(root.child("msckf")));

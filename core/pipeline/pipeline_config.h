@@ -34,6 +34,10 @@ struct PipelineConfig {
   msckf::MsckfConfig msckf;
 
   static PipelineConfig fromYaml(const ConfigNode& root);
+  /// Only the `pipeline:` section (enhance, bias_correction) into `c`: the
+  /// DDS components read it to know which optional stages run, then parse
+  /// their own module's section themselves.
+  static void readSwitches(const ConfigNode& root, PipelineConfig& c);
   static PipelineConfig fromYamlFile(const std::string& file) { return fromYaml(ConfigNode::loadFile(file)); }
 };
 
