@@ -35,6 +35,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d video calib3d)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+include(cmake/lmsckf_rosbag.cmake)  # ROS 1 bags (core/dataset_bag): lmsckf::rosbag
 
 include(cmake/lmsckf_helpers.cmake)
 

@@ -7,6 +7,7 @@ PKGS=(
   build-essential cmake pkg-config git
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jdk-headless
   libeigen3-dev libopencv-dev libyaml-cpp-dev
+  librosbag-storage-dev libsensor-msgs-dev
   libgtest-dev googletest libbenchmark-dev
   clang-format clang-tidy
   iproute2 gnuplot-nox
