@@ -132,16 +132,17 @@ int main(int argc, char** argv) {
       if (!truth_out.empty()) {
         truth_csv.open(truth_out);
         if (!truth_csv) throw lmsckf::InputError(truth_out, "cannot open for writing");
-        truth_csv << "t_ns,light,observations,bad_cam0,stereo,bad_cam1,stereo_matched\n";
+        truth_csv << "t_ns,light,observations,bad_cam0,stereo,bad_cam1,stereo_matched,bad_cam1_now,occl_observations,"
+                     "occl_bad_cam0,occl_stereo,occl_bad_cam1\n";
       }
       if (!truth_obs.empty()) {
         truth_obs_csv.open(truth_obs);
         if (!truth_obs_csv) throw lmsckf::InputError(truth_obs, "cannot open for writing");
-        truth_obs_csv << "t_ns,id,age,u0_px,v0_px,err_cam0_px,err_cam1_px\n";
+        truth_obs_csv << "t_ns,id,age,u0_px,v0_px,u1_px,v1_px,err_cam0_px,err_cam1_px,err_cam1_now_px,occlusion\n";
         truth->dumpObservations(&truth_obs_csv);
       }
     }
-    long t_obs = 0, t_bad0 = 0, t_st = 0, t_bad1 = 0;
+    long t_obs = 0, t_bad0 = 0, t_st = 0, t_bad1 = 0, t_bad1_now = 0, o_obs = 0, o_bad0 = 0, o_st = 0, o_bad1 = 0;
     int min_stereo_lit = 1 << 30;
     std::vector<double> dark_stereo;
 #else
@@ -185,11 +186,18 @@ int main(int argc, char** argv) {
         t_bad0 += ts.bad_cam0;
         t_st += ts.stereo;
         t_bad1 += ts.bad_cam1;
+        t_bad1_now += ts.bad_cam1_now;
+        o_obs += ts.occl_observations;
+        o_bad0 += ts.occl_bad_cam0;
+        o_st += ts.occl_stereo;
+        o_bad1 += ts.occl_bad_cam1;
         if (s.frame_index > 0 && ts.light >= 0.05) min_stereo_lit = std::min(min_stereo_lit, s.stereo_matched);
         if (ts.light < 0.3) dark_stereo.push_back(s.stereo_matched);
         if (truth_csv.is_open())
           truth_csv << s.t_ns << ',' << ts.light << ',' << ts.observations << ',' << ts.bad_cam0 << ',' << ts.stereo
-                    << ',' << ts.bad_cam1 << ',' << s.stereo_matched << "\n";
+                    << ',' << ts.bad_cam1 << ',' << s.stereo_matched << ',' << ts.bad_cam1_now << ','
+                    << ts.occl_observations << ',' << ts.occl_bad_cam0 << ',' << ts.occl_stereo << ','
+                    << ts.occl_bad_cam1 << "\n";
       }
 #endif
       mono += !s.has_cam1;
@@ -216,6 +224,15 @@ int main(int argc, char** argv) {
                 << t_bad1 << " off in cam1 (" << 100.0 * double(t_bad1) / double(std::max(1L, t_st))
                 << " %); stereo-matched: min " << min_stereo_lit << " over frames with light >= 0.05, median "
                 << median(dark_stereo) << " over " << dark_stereo.size() << " dark frames (light < 0.3)\n";
+    if (truth) {
+      auto pct = [](long a, long b) { return 100.0 * double(a) / double(std::max(1L, b)); };
+      std::cout << "truth: born on an occlusion boundary: " << o_obs << " cam0 observations, " << o_bad0 << " off ("
+                << pct(o_bad0, o_obs) << " %), " << o_st << " stereo, " << o_bad1 << " off (" << pct(o_bad1, o_st)
+                << " %); the rest: cam0 " << pct(t_bad0 - o_bad0, t_obs - o_obs) << " %, cam1 "
+                << pct(t_bad1 - o_bad1, t_st - o_st)
+                << " %; stereo matches off the current cam0 pixel's point: " << t_bad1_now << " ("
+                << pct(t_bad1_now, t_st) << " %)\n";
+    }
 #endif
   } catch (const std::exception& e) {
     std::cerr << "lmsckf_track: " << e.what() << "\n";

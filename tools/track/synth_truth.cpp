@@ -1,11 +1,42 @@
 #include "synth_truth.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace lmsckf::track {
 
 SynthTruthChecker::SynthTruthChecker(const synth::SynthConfig& config, double threshold_px)
     : world_(std::make_unique<synth::SyntheticWorld>(config)), threshold_px_(threshold_px) {}
+
+bool SynthTruthChecker::isOcclusionBoundary(const Eigen::Vector2d& uv_px, int64_t t_ns) const {
+  const Eigen::Isometry3d T_W_C0 = world_->T_W_C(0, world_->toSeconds(t_ns));
+  const Eigen::Isometry3d T_C0_W = T_W_C0.inverse();
+  const CameraModel& m = world_->calibration().cam0.model;
+  // Inverse depth, not depth: it is affine in the (undistorted) image for a
+  // plane, so the midpoint test below is exact for a slanted floor too.
+  auto inverseDepth = [&](const Eigen::Vector2d& uv) {
+    synth::SceneHit hit;
+    if (!world_->scene().intersect(T_W_C0.translation(), T_W_C0.linear() * m.unproject(uv).normalized(), hit))
+      return 0.0;  // no hit = infinitely far (the room is closed, so this does not happen)
+    const double z = (T_C0_W * hit.p_W).z();
+    return z > 0.0 ? 1.0 / z : 0.0;
+  };
+  const double w_c = inverseDepth(uv_px);
+  if (!(w_c > 0.0)) return true;
+  double w_lo = w_c, w_hi = w_c;
+  bool off_plane = false;
+  for (const double r : {0.5 * kOcclusionRadiusPx, kOcclusionRadiusPx}) {
+    for (int k = 0; k < 4; ++k) {
+      const double a = k * M_PI / 4.0;
+      const Eigen::Vector2d d(r * std::cos(a), r * std::sin(a));
+      const double w_a = inverseDepth(uv_px + d), w_b = inverseDepth(uv_px - d);
+      w_lo = std::min({w_lo, w_a, w_b});
+      w_hi = std::max({w_hi, w_a, w_b});
+      if (std::abs(0.5 * (w_a + w_b) - w_c) > 0.02 * w_c) off_plane = true;
+    }
+  }
+  return off_plane && w_hi > 1.03 * w_lo;
+}
 
 TruthFrameStats SynthTruthChecker::check(const FeatureFrame& frame) {
   TruthFrameStats s;
@@ -18,25 +49,44 @@ TruthFrameStats SynthTruthChecker::check(const FeatureFrame& frame) {
   const StereoCalibration& c = world_->calibration();
   for (const FeatureObservation& o : frame.features) {
     auto lm = landmarks_.find(o.id);
-    if (lm == landmarks_.end()) lm = landmarks_.emplace(o.id, world_->landmarkAt(0, o.uv0_px, frame.t_ns)).first;
-    if (!lm->second) continue;
-    const Eigen::Vector3d& p_W = *lm->second;
-    double e0 = -1.0, e1 = -1.0;
+    if (lm == landmarks_.end()) {
+      Landmark l;
+      l.p_W = world_->landmarkAt(0, o.uv0_px, frame.t_ns);
+      l.occlusion = l.p_W && isOcclusionBoundary(o.uv0_px, frame.t_ns);
+      lm = landmarks_.emplace(o.id, l).first;
+    }
+    if (!lm->second.p_W) continue;
+    const Eigen::Vector3d& p_W = *lm->second.p_W;
+    const bool occl = lm->second.occlusion;
+    double e0 = -1.0, e1 = -1.0, e1_now = -1.0;
     if (o.age >= 2) {
       const auto uv = c.cam0.model.project(T_C0_W * p_W);
       e0 = uv ? (*uv - o.uv0_px).norm() : 1e9;
       ++s.observations;
-      if (e0 > threshold_px_) ++s.bad_cam0;
+      s.occl_observations += occl;
+      if (e0 > threshold_px_) {
+        ++s.bad_cam0;
+        s.occl_bad_cam0 += occl;
+      }
     }
     if (o.has_cam1) {
       const auto uv = c.cam1.model.project(T_C1_W * p_W);
       e1 = uv ? (*uv - o.uv1_px).norm() : 1e9;
       ++s.stereo;
-      if (e1 > threshold_px_) ++s.bad_cam1;
+      s.occl_stereo += occl;
+      if (e1 > threshold_px_) {
+        ++s.bad_cam1;
+        s.occl_bad_cam1 += occl;
+      }
+      const std::optional<Eigen::Vector3d> p_now = world_->landmarkAt(0, o.uv0_px, frame.t_ns);
+      const auto uv_now = p_now ? c.cam1.model.project(T_C1_W * *p_now) : std::nullopt;
+      e1_now = uv_now ? (*uv_now - o.uv1_px).norm() : 1e9;
+      if (e1_now > threshold_px_) ++s.bad_cam1_now;
     }
     if (dump_)
-      *dump_ << frame.t_ns << ',' << o.id << ',' << o.age << ',' << o.uv0_px.x() << ',' << o.uv0_px.y() << ',' << e0
-             << ',' << e1 << '\n';
+      *dump_ << frame.t_ns << ',' << o.id << ',' << o.age << ',' << o.uv0_px.x() << ',' << o.uv0_px.y() << ','
+             << (o.has_cam1 ? o.uv1_px.x() : -1.0) << ',' << (o.has_cam1 ? o.uv1_px.y() : -1.0) << ',' << e0 << ','
+             << e1 << ',' << e1_now << ',' << int(occl) << '\n';
   }
   return s;
 }

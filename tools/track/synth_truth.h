@@ -3,6 +3,14 @@
 // world point behind a track's first cam0 pixel (ray cast into the synthetic
 // scene) must reproject, at every later frame, within a threshold of the
 // tracked pixel in cam0 and, when stereo-matched, in cam1.
+//
+// A corner at an occlusion boundary (a box edge in front of a wall) is not a
+// fixed 3D point: the T-junction slides along the background as the camera
+// moves, and a pixel a fraction of a pixel off the edge ray-casts onto the
+// other surface. Such tracks are recognised by a depth discontinuity within
+// kOcclusionRadiusPx of their first pixel and counted separately (they are
+// included in the totals: no error is hidden). A tracker cannot reject them
+// from two views; the backend's chi2 gate has to.
 #include <map>
 #include <memory>
 #include <optional>
@@ -19,22 +27,43 @@ struct TruthFrameStats {
   int bad_cam0 = 0;      ///< cam0 reprojection error > threshold
   int stereo = 0;        ///< stereo observations checked (any age)
   int bad_cam1 = 0;      ///< cam1 reprojection error > threshold
-  double light = 1.0;    ///< illumination factor of the frame
+  /// cam1 pixel farther than the threshold from the projection of the point
+  /// ray-cast from the same frame's cam0 pixel: the stereo match itself is
+  /// wrong (not the cam0 track's drift since its first frame).
+  int bad_cam1_now = 0;
+  // The subset of the counts above that belongs to tracks born on an occlusion boundary.
+  int occl_observations = 0, occl_bad_cam0 = 0, occl_stereo = 0, occl_bad_cam1 = 0;
+  double light = 1.0;  ///< illumination factor of the frame
 };
 
 class SynthTruthChecker {
  public:
+  /// Pixels within this radius of a track's first pixel that ray-cast to a
+  /// depth off the local plane (see isOcclusionBoundary) flag the track.
+  static constexpr double kOcclusionRadiusPx = 2.0;
+
   SynthTruthChecker(const synth::SynthConfig& config, double threshold_px);
   TruthFrameStats check(const FeatureFrame& frame);
-  /// Also write every checked observation (t_ns,id,age,err_cam0_px,err_cam1_px; -1 = not checked).
+  /// Also write every checked observation (t_ns,id,age,u0,v0,u1,v1,err_cam0_px,
+  /// err_cam1_px,err_cam1_now_px,occlusion; -1 = not checked).
   void dumpObservations(std::ostream* out) { dump_ = out; }
   const synth::SyntheticWorld& world() const { return *world_; }
+  /// True when the scene depth around cam0 pixel uv at t_ns is discontinuous
+  /// (ray casts at kOcclusionRadiusPx/2 and kOcclusionRadiusPx in 8
+  /// directions): some sample's inverse depth is off the plane through the
+  /// centre and the opposite sample by more than 2 %, and the depths span
+  /// more than 3 % (a slanted plane or a box's convex edge are continuous).
+  bool isOcclusionBoundary(const Eigen::Vector2d& uv_px, int64_t t_ns) const;
 
  private:
+  struct Landmark {
+    std::optional<Eigen::Vector3d> p_W;
+    bool occlusion = false;
+  };
   std::unique_ptr<synth::SyntheticWorld> world_;
   double threshold_px_;
   std::ostream* dump_ = nullptr;
-  std::map<uint64_t, std::optional<Eigen::Vector3d>> landmarks_;
+  std::map<uint64_t, Landmark> landmarks_;
 };
 
 }  // namespace lmsckf::track
