@@ -1,7 +1,8 @@
-// lmsckf_replay: publishes a EuRoC-layout folder on ROS 2-style topics
+// lmsckf_replay: publishes a EuRoC-layout folder or a ROS 1 bag as EuRoC
+// ships it (/cam0/image_raw, /cam1/image_raw, /imu0) on ROS 2-style topics
 // (rt/cam0/image_raw, rt/cam1/image_raw, rt/imu0; rename with --remap).
 //
-//   lmsckf_replay --dataset DIR [--rate realtime|lossless|<k>x] [--start S]
+//   lmsckf_replay --dataset DIR|FILE.bag [--calib DIR] [--rate realtime|lossless|<k>x] [--start S]
 //                 [--duration S] [--loop N] [--wait-for NAMES] [--ack-timeout-ms N]
 //                 [--no-progress] [common DDS flags: --domain --transport --remap ...]
 //
@@ -16,6 +17,9 @@
 // (comma-separated; lossless default: msckf_backend) report "ready" on
 // /lmsckf/status, i.e. their whole data path is matched.
 // A missing right image is sent as a 0x0 mono8 image (see dds/stereo_pairer.h).
+// A bag is checked whole before anything is published (dataset_bag/rosbag_source.h);
+// --calib (a EuRoC folder or mav0 with sensor.yaml files) makes it check the
+// image size against that calibration, else all images must share one size.
 // The replay's own status carries the pacing clock (clock_t0_ns,
 // clock_wall0_ns, speed) so lmsckf_odom_listener can measure latency from
 // the scheduled image publication.
@@ -29,7 +33,8 @@
 #include <sstream>
 #include <thread>
 
-#include "dataset/euroc_dataset.h"
+#include "dataset/sequence_source.h"
+#include "dataset_bag/rosbag_source.h"
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
@@ -62,6 +67,7 @@ int run(int argc, char** argv) {
   ldds::blockShutdownSignals();
   ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "replay");
   const std::string dataset_dir = ldds::takeOption(opt.extra, "--dataset", "");
+  const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
   const std::string rate = ldds::takeOption(opt.extra, "--rate", "realtime");
   const double start_s = parseSeconds("--start", ldds::takeOption(opt.extra, "--start", "0"));
   const double duration_s = parseSeconds("--duration", ldds::takeOption(opt.extra, "--duration", "0"));
@@ -72,7 +78,7 @@ int run(int argc, char** argv) {
   const std::set<std::string> wait_for =
       splitNames(ldds::takeOption(opt.extra, "--wait-for", lossless ? "msckf_backend" : ""));
   ldds::rejectUnknown(opt.extra);
-  if (dataset_dir.empty()) throw lmsckf::InputError("--dataset", "is required (a EuRoC-layout folder)");
+  if (dataset_dir.empty()) throw lmsckf::InputError("--dataset", "is required (a EuRoC-layout folder or a ROS 1 .bag)");
   if (loops < 1) throw lmsckf::InputError("--loop", "must be >= 1");
   double speed = 1.0;
   if (!lossless && rate != "realtime") {
@@ -83,13 +89,13 @@ int run(int argc, char** argv) {
   }
   if (lossless) opt.best_effort = false;
 
-  const lmsckf::EurocDataset dataset = lmsckf::EurocDataset::open(dataset_dir);
-  for (const auto& w : dataset.warnings()) std::cerr << "replay: warning: " << w << "\n";
-  const auto pairs = dataset.stereoPairs();
-  if (pairs.empty()) throw lmsckf::InputError(dataset_dir, "no stereo frames");
-  const int64_t first_ns = pairs.front().t_ns;
-  const int64_t span_ns = pairs.back().t_ns - first_ns;
-  lmsckf::EurocPlayer::Options po;
+  const std::unique_ptr<lmsckf::SequenceSource> source = lmsckf::openSequence(dataset_dir, calib_dir);
+  for (const auto& w : source->warnings()) std::cerr << "replay: warning: " << w << "\n";
+  const std::vector<int64_t>& frame_stamps_ns = source->frameStamps();
+  if (frame_stamps_ns.empty()) throw lmsckf::InputError(dataset_dir, "no stereo frames");
+  const int64_t first_ns = frame_stamps_ns.front();
+  const int64_t span_ns = frame_stamps_ns.back() - first_ns;
+  lmsckf::SequencePlayer::Options po;
   po.start_ns = first_ns + lmsckf::toNanoseconds(start_s);
   po.end_ns = duration_s > 0.0 ? po.start_ns + lmsckf::toNanoseconds(duration_s) : INT64_MAX;
 
@@ -164,15 +170,15 @@ int run(int argc, char** argv) {
   status.setState("publishing");
   Clock::time_point last_progress = Clock::now();
   for (int loop = 0; loop < loops && !stop; ++loop) {
-    lmsckf::EurocPlayer player(dataset, po);
+    const std::unique_ptr<lmsckf::SequencePlayer> player = source->play(po);
     const int64_t shift = static_cast<int64_t>(loop) * loop_shift_ns;
-    lmsckf::EurocPlayer::Event ev;
+    lmsckf::SequencePlayer::Event ev;
     bool pending_ack = false;
     int64_t pending_t = 0;
     while (!stop) {
       bool have = false;
       try {
-        have = player.next(ev);
+        have = player->next(ev);
       } catch (const lmsckf::InputError& e) {
         // A missing or unreadable image: report and skip that frame.
         std::cerr << "replay: skipped: " << e.what() << "\n";
@@ -180,7 +186,7 @@ int run(int argc, char** argv) {
         continue;
       }
       if (!have) break;
-      const int64_t t = (ev.kind == lmsckf::EurocPlayer::Event::Kind::kImu ? ev.imu.t_ns : ev.stereo.t_ns) + shift;
+      const int64_t t = (ev.kind == lmsckf::SequencePlayer::Event::Kind::kImu ? ev.imu.t_ns : ev.stereo.t_ns) + shift;
       if (!lossless) {
         const auto due =
             t_start + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(t - clock_t0_ns) / speed));
@@ -190,7 +196,7 @@ int run(int argc, char** argv) {
         else if (now - due > std::chrono::milliseconds(20))
           ++late;
       }
-      if (ev.kind == lmsckf::EurocPlayer::Event::Kind::kImu) {
+      if (ev.kind == lmsckf::SequencePlayer::Event::Kind::kImu) {
         lmsckf::ImuSample s = ev.imu;
         s.t_ns = t;
         if (!imu.write(ldds::toImuMsg(s, "imu0"))) ++dropped;
@@ -230,8 +236,8 @@ int run(int argc, char** argv) {
       if (progress && Clock::now() - last_progress > std::chrono::seconds(1)) {
         last_progress = Clock::now();
         std::fprintf(stderr, "replay: loop %d/%d frame %zu/%zu (%.0f%%) imu %llu\n", loop + 1, loops,
-                     player.framesDone(), player.framesTotal(),
-                     100.0 * static_cast<double>(player.framesDone()) / static_cast<double>(player.framesTotal()),
+                     player->framesDone(), player->framesTotal(),
+                     100.0 * static_cast<double>(player->framesDone()) / static_cast<double>(player->framesTotal()),
                      static_cast<unsigned long long>(imu_count));
       }
     }
