@@ -1,10 +1,20 @@
-# Sensor side on one host, estimator on another (UDPv4 between them; shared
-# memory is used only between processes of the same host). Run on each host:
+# Sensor side on one host, estimator on another. Run on each host:
 #   sensor host:    build/bin/lmsckf_launch launch_cfg/two_hosts.yaml --host sensor --set dataset=DIR
-#   estimator host: build/bin/lmsckf_launch launch_cfg/two_hosts.yaml --host estimator
-# Tracker and backend use the embedded EuRoC calibration unless given --calib DIR.
-# Discovery is multicast (measured: matches in 0.1-0.2 s across network
-# namespaces); where multicast is blocked, add `--peer <other host's IP>` to args.
+#   estimator host: build/bin/lmsckf_launch launch_cfg/two_hosts.yaml --host estimator [--set calib=DIR]
+# (`--host sensor` = `--only replay,stereo_enhancer`; `--host estimator` =
+# `--only gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener`.)
+# Transport shm+udp: shared memory between the processes of one host, UDPv4
+# between the hosts (Fast DDS uses shared memory only towards participants of
+# its own host). Only the sensor streams (images, /imu0), the components'
+# status and the backend's frame_ack cross the link; the gyro-bias corrector
+# runs beside its consumers (tracker, backend), so its per-IMU-sample output
+# stays on the estimator host.
+# Discovery is multicast on the domain's standard ports (matches in
+# 0.1-0.2 s across network namespaces, no route needed); where multicast is
+# blocked, add `--peer <other host's IP>` to every component's args.
+# Raise net.core.rmem_max/wmem_max to >= 4 MiB on both hosts.
+# tests/graph/test_graph_netns.cpp runs exactly this file in two network
+# namespaces (docs/dds.md, "Two hosts").
 domain_id: 7
 transport: shm+udp
 hosts:
@@ -13,7 +23,14 @@ hosts:
 vars:
   dataset: ${graph_dir}/../tests/data/euroc_v101_excerpt
   rate: realtime
+  # Calibration folder (EuRoC layout, mav0/*/sensor.yaml) for bias corrector,
+  # tracker and backend; "" = the embedded EuRoC calibration.
+  calib: ""
+  # Tracker/backend: release a frame whose IMU successor has not arrived after this.
+  max_wait_ms: "200"
   tum: /tmp/lmsckf_graph.tum
+  # Listener: exit after this many poses (0 = run until stopped).
+  count: "0"
 components:
   - name: replay
     host: sensor
@@ -27,20 +44,23 @@ components:
     params: params/pipeline.yaml
     restart: on-failure
   - name: gyro_bias_corrector
-    host: sensor
+    host: estimator
     exe: lmsckf_gyro_bias_corrector
     params: params/pipeline.yaml
+    args: [--calib, "${calib}"]
     restart: on-failure
   - name: feature_tracker
     host: estimator
     exe: lmsckf_feature_tracker
     params: params/pipeline.yaml
+    args: [--calib, "${calib}", --max-wait-ms, "${max_wait_ms}"]
     restart: on-failure
   - name: msckf_backend
     host: estimator
     exe: lmsckf_msckf_backend
     params: params/pipeline.yaml
+    args: [--calib, "${calib}", --max-wait-ms, "${max_wait_ms}"]
   - name: odom_listener
     host: estimator
     exe: lmsckf_odom_listener
-    args: [--tum, "${tum}"]
+    args: [--tum, "${tum}", --count, "${count}"]
