@@ -45,6 +45,7 @@ EnhanceConfig EnhanceConfig::fromYaml(const ConfigNode& node) {
   h.readInRange("d0", hp.d0, 0.5, 10000.0);
   h.readInRange("stretch_low_pct", hp.stretch_low_pct, 0.0, 100.0);
   h.readInRange("stretch_high_pct", hp.stretch_high_pct, 0.0, 100.0);
+  h.readInRange("median_target", hp.median_target, 0.0, 254.0);
   h.readInRange("fast_downsample", hp.fast_downsample, 0, 16);
   h.finish();
 
@@ -78,6 +79,8 @@ void EnhanceConfig::validate(const std::string& source) const {
   if (!(homomorphic.stretch_low_pct >= 0 && homomorphic.stretch_high_pct <= 100 &&
         homomorphic.stretch_low_pct < homomorphic.stretch_high_pct))
     bad("homomorphic.stretch_high_pct", "need 0 <= stretch_low_pct < stretch_high_pct <= 100");
+  if (!(homomorphic.median_target >= 0 && homomorphic.median_target <= 254))
+    bad("homomorphic.median_target", "must be in [0, 254] (0 = off)");
   if (homomorphic.fast_downsample < 0 || homomorphic.fast_downsample > 16)
     bad("homomorphic.fast_downsample", "must be in [0, 16]");
   if (!(clahe.clip_limit >= 0)) bad("clahe.clip_limit", "must be >= 0");

@@ -35,6 +35,10 @@ struct HomomorphicParams {
   /// percentiles of the two images' pooled values (robust to single hot pixels).
   double stretch_low_pct = 0.5;
   double stretch_high_pct = 99.5;
+  /// > 0: after the stretch, a power law out = 255 t^gamma (gamma <= 1) lifts the pooled
+  /// median of the pair to this grey level when it falls below it (tone_mapping.h says why);
+  /// 0 = linear stretch only. 32 chosen by measurement (docs/enhance.md, "The 8-bit mapping").
+  double median_target = 32.0;
   /// Fast path: the low-pass part is computed on a grid this many times coarser (0 = choose from D0).
   int fast_downsample = 0;
 };
@@ -59,7 +63,7 @@ struct EnhanceConfig {
   ClaheParams clahe;
   AutoParams auto_mode;
 
-  /// Keys: mode, homomorphic{r_h,r_l,c,d0,stretch_low_pct,stretch_high_pct,fast_downsample},
+  /// Keys: mode, homomorphic{r_h,r_l,c,d0,stretch_low_pct,stretch_high_pct,median_target,fast_downsample},
   /// clahe{clip_limit,tiles_x,tiles_y}, auto{dark_enter_mean,dark_leave_mean,sample_step}.
   static EnhanceConfig fromYaml(const ConfigNode& node);
   /// Cross-field checks (throws ConfigError naming the key).

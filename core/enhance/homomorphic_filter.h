@@ -64,6 +64,8 @@ class FastHomomorphic {
 
   /// The log-domain value a code stands for.
   double codeToLog(int code) const { return h_min_ + code / code_scale_; }
+  /// Inverse of codeToLog (not rounded).
+  double logToCode(double h) const { return (h - h_min_) * code_scale_; }
   const HomomorphicParams& params() const { return p_; }
 
  private:

@@ -39,7 +39,7 @@ void StereoEnhancer::runHomomorphicFast(const cv::Mat* in, cv::Mat* out, int n) 
   }
   // One tone curve from the pooled histogram of both images.
   const HomomorphicParams& p = cfg_.homomorphic;
-  stats_.stretch = stretchFromCodes(hist_, fast_, p.stretch_low_pct, p.stretch_high_pct);
+  stats_.stretch = stretchFromCodes(hist_, fast_, p.stretch_low_pct, p.stretch_high_pct, p.median_target);
   buildCodeLut(fast_, stats_.stretch, code_lut_);
   for (int i = 0; i < n; ++i) fast_.map(i, in[i], code_lut_, out[i]);
 }
@@ -52,7 +52,7 @@ void StereoEnhancer::runHomomorphicReference(const cv::Mat* in, cv::Mat* out, in
     g[i] -= 1.0;  // eq. (6)
   }
   const HomomorphicParams& p = cfg_.homomorphic;
-  stats_.stretch = percentileStretch(g, p.stretch_low_pct, p.stretch_high_pct);
+  stats_.stretch = percentileStretch(g, p.stretch_low_pct, p.stretch_high_pct, p.median_target);
   for (int i = 0; i < n; ++i) out[i] = applyStretch(g[i], stats_.stretch);
 }
 
@@ -139,7 +139,8 @@ cv::Mat referenceEnhance(const cv::Mat& mono8, const EnhanceConfig& cfg, bool wi
   cv::Mat g = homomorphicReferenceLog(mono8, cfg.homomorphic);
   cv::exp(g, g);
   g -= 1.0;
-  const Stretch s = percentileStretch({g}, cfg.homomorphic.stretch_low_pct, cfg.homomorphic.stretch_high_pct);
+  const HomomorphicParams& p = cfg.homomorphic;
+  const Stretch s = percentileStretch({g}, p.stretch_low_pct, p.stretch_high_pct, p.median_target);
   cv::Mat out8 = applyStretch(g, s);
   if (!with_clahe) return out8;
   cv::Ptr<cv::CLAHE> clahe = cv::createCLAHE(cfg.clahe.clip_limit, cv::Size(cfg.clahe.tiles_x, cfg.clahe.tiles_y));

@@ -15,6 +15,8 @@ homomorphic:
   d0: 10                  # cut-off; measured: best mean SSIM of the combined output (docs/enhance.md)
   stretch_low_pct: 0.5    # exp(h)-1 is stretched to 0..255 between these percentiles,
   stretch_high_pct: 99.5  #   pooled over both images of the pair
+  median_target: 32       # if the pooled median of the stretch is below this grey level, lift it there with
+                          #   out = 255 t^gamma (gamma < 1; a few bright lights set the range); 0 = off
   fast_downsample: 0      # fast path grid factor for the low-pass part; 0 = from d0 (8 on EuRoC)
 
 # CLAHE after the homomorphic filter; tile histograms pooled over both cameras

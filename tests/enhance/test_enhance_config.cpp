@@ -23,6 +23,7 @@ TEST(EnhanceConfig, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(c.homomorphic.r_l, 0.3);
   EXPECT_DOUBLE_EQ(c.homomorphic.c, 1.5);
   EXPECT_DOUBLE_EQ(c.clahe.clip_limit, 4.0);
+  EXPECT_DOUBLE_EQ(c.homomorphic.median_target, 32.0);  // not the paper's: the documented 8-bit mapping
   EXPECT_EQ(c.clahe.tiles_x, 8);
   EXPECT_EQ(c.clahe.tiles_y, 8);
 }
@@ -30,12 +31,13 @@ TEST(EnhanceConfig, DefaultsAreThePapers) {
 TEST(EnhanceConfig, ReadsEveryKey) {
   const EnhanceConfig c = EnhanceConfig::fromYaml(ConfigNode::parse(
       "mode: fast\nhomomorphic: {r_h: 1.8, r_l: 0.4, c: 1.2, d0: 20, stretch_low_pct: 1, stretch_high_pct: 99,"
-      " fast_downsample: 4}\nclahe: {clip_limit: 3, tiles_x: 4, tiles_y: 6}\n"
+      " median_target: 80, fast_downsample: 4}\nclahe: {clip_limit: 3, tiles_x: 4, tiles_y: 6}\n"
       "auto: {dark_enter_mean: 40, dark_leave_mean: 60, sample_step: 2}\n"));
   EXPECT_EQ(c.mode, Mode::kCombined);  // "fast" is the combined fast path
   EXPECT_DOUBLE_EQ(c.homomorphic.r_h, 1.8);
   EXPECT_DOUBLE_EQ(c.homomorphic.d0, 20.0);
   EXPECT_EQ(c.homomorphic.fast_downsample, 4);
+  EXPECT_DOUBLE_EQ(c.homomorphic.median_target, 80.0);
   EXPECT_DOUBLE_EQ(c.clahe.clip_limit, 3.0);
   EXPECT_EQ(c.clahe.tiles_y, 6);
   EXPECT_DOUBLE_EQ(c.auto_mode.dark_leave_mean, 60.0);
@@ -52,6 +54,8 @@ TEST(EnhanceConfig, ErrorsNameTheKey) {
             std::string::npos);
   EXPECT_NE(configErrorOf("homomorphic: {stretch_low_pct: 50, stretch_high_pct: 40}\n").find("stretch_high_pct"),
             std::string::npos);
+  EXPECT_NE(configErrorOf("homomorphic: {median_target: 300}\n").find("homomorphic.median_target"), std::string::npos);
+  EXPECT_NE(configErrorOf("homomorphic: {median_target: -1}\n").find("homomorphic.median_target"), std::string::npos);
   EXPECT_NE(configErrorOf("colour: true\n").find("colour"), std::string::npos);
   EXPECT_NE(configErrorOf("clahe: 4\n").find("clahe"), std::string::npos);
 }

@@ -34,16 +34,20 @@ void usage() {
                "  lmsckf_enhance --in FILE|DIR --out FILE|DIR [--in1 DIR --out1 DIR] [--config FILE] [--mode M]\n"
                "                 [--d0 X] [--darken GAIN,SIGMA[,SEED]] [--timing]\n"
                "  lmsckf_enhance --eval --in FILE|DIR [--in ...] [--ref FILE] [--config FILE] [--d0 X]\n"
-               "                 [--fast-threshold T] [--crop N] [--mask-blue] [--darken GAIN,SIGMA[,SEED]]\n"
-               "                 [--no-reference-path] [--side-by-side PNG] [--sbs-width W]\n"
+               "                 [--median-target M] [--fast-threshold T] [--crop N] [--mask-blue] [--darken "
+               "GAIN,SIGMA[,SEED]]\n"
+               "                 [--no-reference-path] [--side-by-side PNG] [--sbs-width W] [--stats]\n"
                "modes: reference | fast | combined | homomorphic | clahe | bypass | auto\n"
                "  --in1/--out1    right-camera folder (pairs matched by file name, enhanced together)\n"
+               "  --median-target M  override homomorphic.median_target (0 = linear stretch only)\n"
                "  --darken g,s    synthetic low light: out = round(g * I + N(0, s^2)), clamped (seed default 1)\n"
                "  --timing        print CPU time per call and, for --mode auto, the time combined would take\n"
                "  --eval          Table 1 (FAST corners, real share) and Table 2 (MSE/PSNR/SSIM vs --ref) rows;\n"
                "                  without --ref the undarkened input is the reference (needs --darken)\n"
                "  --crop N        drop N pixels on every side before evaluating (memorial's blue border)\n"
-               "  --mask-blue     ignore corners within 4 px of pure-blue pixels (memorial)\n";
+               "  --mask-blue     ignore corners within 4 px of pure-blue pixels (memorial)\n"
+               "  --stats         also print each method's output histogram (percentiles, clipped share, levels used)\n"
+               "                  and the homomorphic stage's 8-bit mapping\n";
 }
 
 double threadCpuMs() {
@@ -129,9 +133,9 @@ void writeImage(const fs::path& p, const cv::Mat& img) {
 struct Args {
   std::vector<std::string> in;
   std::string in1, out, out1, config, mode, ref, side_by_side;
-  double d0 = -1;
+  double d0 = -1, median_target = -1;
   int fast_threshold = 20, crop = 0, sbs_width = 376;
-  bool eval = false, timing = false, mask_blue = false, reference_path = true;
+  bool eval = false, timing = false, mask_blue = false, reference_path = true, stats = false;
   Darken dark;
 };
 
@@ -209,6 +213,30 @@ cv::Mat hconcatLabelled(const std::vector<cv::Mat>& imgs, const std::vector<std:
   return out;
 }
 
+/// Histogram summary of one 8-bit image inside `mask`: where the output range goes (diagnosis of
+/// low-contrast outputs that FAST at a fixed threshold cannot use).
+void printHistogramStats(const std::string& name, const std::string& method, const cv::Mat& img, const cv::Mat& mask) {
+  int hist[256] = {0};
+  int n = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x)
+      if (mask.at<uint8_t>(y, x)) ++hist[img.at<uint8_t>(y, x)], ++n;
+  auto pct = [&](double p) {
+    const int rank = static_cast<int>(p / 100.0 * (n - 1));
+    int cum = 0;
+    for (int v = 0; v < 256; ++v)
+      if ((cum += hist[v]) > rank) return v;
+    return 255;
+  };
+  int levels = 0;
+  for (int v = 0; v < 256; ++v) levels += hist[v] > 0;
+  cv::Scalar m, sd;
+  cv::meanStdDev(img, m, sd, mask);
+  std::printf("| %s | %s | %.1f | %.1f | %d / %d / %d / %d / %d | %.3f | %.3f | %d |\n", name.c_str(), method.c_str(),
+              m[0], sd[0], pct(1), pct(10), pct(50), pct(90), pct(99), static_cast<double>(hist[0]) / n,
+              static_cast<double>(hist[255]) / n, levels);
+}
+
 int runEval(const Args& a, const EnhanceConfig& cfg) {
   if (a.in.empty()) throw InputError("--in", "--eval needs at least one --in");
   if (a.ref.empty() && !a.dark.on) throw InputError("--ref", "--eval needs --ref (or --darken: reference = input)");
@@ -220,10 +248,10 @@ int runEval(const Args& a, const EnhanceConfig& cfg) {
   opt.with_reference_path = a.reference_path;
   std::printf(
       "FAST threshold %d (non-max suppression), real = within %.0f px of a FAST corner of the reference; "
-      "D0 %.3g, rH %.3g, rL %.3g, c %.3g, stretch %.2f-%.2f %%, CLAHE clip %.3g grid %dx%d\n\n",
+      "D0 %.3g, rH %.3g, rL %.3g, c %.3g, stretch %.2f-%.2f %%, median target %.3g, CLAHE clip %.3g grid %dx%d\n\n",
       opt.fast_threshold, opt.match_radius_px, cfg.homomorphic.d0, cfg.homomorphic.r_h, cfg.homomorphic.r_l,
-      cfg.homomorphic.c, cfg.homomorphic.stretch_low_pct, cfg.homomorphic.stretch_high_pct, cfg.clahe.clip_limit,
-      cfg.clahe.tiles_x, cfg.clahe.tiles_y);
+      cfg.homomorphic.c, cfg.homomorphic.stretch_low_pct, cfg.homomorphic.stretch_high_pct,
+      cfg.homomorphic.median_target, cfg.clahe.clip_limit, cfg.clahe.tiles_x, cfg.clahe.tiles_y);
   std::printf(
       "| input | mean grey | method | FAST corners | x original | real | real share | MSE | PSNR dB | SSIM |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
@@ -264,6 +292,18 @@ int runEval(const Args& a, const EnhanceConfig& cfg) {
         share[m.method].push_back(m.realShare());
         ssim_v[m.method].push_back(m.ssim);
         psnr_v[m.method].push_back(m.psnr);
+      }
+      if (a.stats) {
+        EnhanceConfig hc = cfg;
+        hc.mode = Mode::kHomomorphic;
+        StereoEnhancer he(hc);
+        he.processImage(dark);
+        const Stretch& st = he.lastStats().stretch;
+        std::printf(
+            "stats %s: homomorphic 8-bit mapping g_lo %.4g, g_hi %.4g (g = exp(h)-1), gamma %.3f\n"
+            "| input | method | mean | std | p1 / p10 / p50 / p90 / p99 | share at 0 | share at 255 | levels |\n",
+            p.filename().c_str(), st.g_lo, st.g_hi, st.gamma);
+        for (const MethodResult& m : res) printHistogramStats(p.filename().string(), m.method, m.image, mask);
       }
       if (!a.side_by_side.empty() && !sbs_done) {
         writeImage(a.side_by_side, hconcatLabelled({res[0].image, res[1].image, res[2].image, res[3].image},
@@ -313,6 +353,8 @@ int main(int argc, char** argv) {
         a.ref = value();
       else if (k == "--d0")
         a.d0 = std::stod(value());
+      else if (k == "--median-target")
+        a.median_target = std::stod(value());
       else if (k == "--fast-threshold")
         a.fast_threshold = std::stoi(value());
       else if (k == "--crop")
@@ -329,6 +371,8 @@ int main(int argc, char** argv) {
         a.timing = true;
       else if (k == "--mask-blue")
         a.mask_blue = true;
+      else if (k == "--stats")
+        a.stats = true;
       else if (k == "--no-reference-path")
         a.reference_path = false;
       else if (k == "-h" || k == "--help") {
@@ -347,6 +391,7 @@ int main(int argc, char** argv) {
     EnhanceConfig cfg = a.config.empty() ? EnhanceConfig{} : EnhanceConfig::fromYaml(ConfigNode::loadFile(a.config));
     if (!a.mode.empty()) cfg.mode = parseMode(a.mode);
     if (a.d0 > 0) cfg.homomorphic.d0 = a.d0;
+    if (a.median_target >= 0) cfg.homomorphic.median_target = a.median_target;
     cfg.validate("command line");
     return a.eval ? runEval(a, cfg) : runProcess(a, cfg);
   } catch (const std::exception& e) {
