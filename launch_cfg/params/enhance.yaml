@@ -12,7 +12,7 @@ homomorphic:
   r_h: 1.6                # high-frequency gain (paper)
   r_l: 0.3                # low-frequency gain = H at DC (paper)
   c: 1.5                  # transition sharpness (paper)
-  d0: 10                  # cut-off; measured: best mean SSIM of the combined output (docs/enhance.md)
+  d0: 5                   # cut-off; measured (with median_target 32): best SSIM on the unevenly lit set (docs/enhance.md)
   stretch_low_pct: 0.5    # exp(h)-1 is stretched to 0..255 between these percentiles,
   stretch_high_pct: 99.5  #   pooled over both images of the pair
   median_target: 32       # if the pooled median of the stretch is below this grey level, lift it there with
