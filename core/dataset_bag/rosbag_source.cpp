@@ -283,7 +283,7 @@ std::unique_ptr<RosbagSource> RosbagSource::open(const std::string& bag_file, co
   if (unpaired > 0)
     s->warnings.push_back(s->where(options.topics.cam1) + ": " + std::to_string(unpaired) + " of " +
                           std::to_string(s->cam0_ns.size()) + " cam0 images have no cam1 image within " +
-                          std::to_string(options.stereo_tolerance_ns / 1000000.0) + " ms (sent without right image)");
+                          std::to_string(options.stereo_tolerance_ns / 1000) + " us (sent without right image)");
   return std::unique_ptr<RosbagSource>(new RosbagSource(std::move(s)));
 }
 
