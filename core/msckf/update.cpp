@@ -83,18 +83,46 @@ bool featureJacobian(const Feature& f, const FilterState& x, const std::vector<i
   return true;
 }
 
-double mahalanobis(const FeatureJacobian& fj, const FilterState& x, double sigma2) {
-  const int k = static_cast<int>(fj.clone_ids.size());
+namespace {
+
+Eigen::MatrixXd cloneBlock(const FilterState& x, const std::vector<int64_t>& clone_ids) {
+  const int k = static_cast<int>(clone_ids.size());
   std::vector<int> idx(static_cast<size_t>(k));
-  for (int i = 0; i < k; ++i) idx[static_cast<size_t>(i)] = x.cloneIndex(fj.clone_ids[static_cast<size_t>(i)]);
+  for (int i = 0; i < k; ++i) idx[static_cast<size_t>(i)] = x.cloneIndex(clone_ids[static_cast<size_t>(i)]);
   Eigen::MatrixXd P_sub(kCloneDim * k, kCloneDim * k);
   for (int i = 0; i < k; ++i)
     for (int j = 0; j < k; ++j)
       P_sub.block<kCloneDim, kCloneDim>(kCloneDim * i, kCloneDim * j) =
           x.P.block<kCloneDim, kCloneDim>(idx[static_cast<size_t>(i)], idx[static_cast<size_t>(j)]);
-  Eigen::MatrixXd S = fj.H * P_sub * fj.H.transpose();
+  return P_sub;
+}
+
+}  // namespace
+
+double mahalanobis(const FeatureJacobian& fj, const FilterState& x, double sigma2) {
+  Eigen::MatrixXd S = fj.H * cloneBlock(x, fj.clone_ids) * fj.H.transpose();
   S.diagonal().array() += sigma2;
   return fj.r.dot(S.ldlt().solve(fj.r));
+}
+
+double FeatureGate::mahalanobis(const FeatureJacobian& fj) {
+  auto it = factors_.find(fj.clone_ids);
+  if (it == factors_.end()) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(cloneBlock(x_, fj.clone_ids));
+    it = factors_
+             .emplace(fj.clone_ids, llt.info() == Eigen::Success ? Eigen::MatrixXd(llt.matrixL()) : Eigen::MatrixXd())
+             .first;
+  }
+  // A clone block that is not numerically positive definite: the dense form.
+  if (it->second.size() == 0) return lmsckf::msckf::mahalanobis(fj, x_, sigma2_);
+  const Eigen::MatrixXd B = fj.H * it->second.triangularView<Eigen::Lower>();
+  const int m = static_cast<int>(fj.r.size());
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(m, m);
+  S.diagonal().setConstant(sigma2_);
+  S.selfadjointView<Eigen::Lower>().rankUpdate(B);  // lower half of B B^T + sigma2 I
+  const Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> chol(S);
+  if (chol.info() != Eigen::Success) return lmsckf::msckf::mahalanobis(fj, x_, sigma2_);
+  return chol.matrixL().solve(fj.r).squaredNorm();
 }
 
 void applyCorrection(FilterState& x, const Eigen::VectorXd& dx) {

@@ -4,6 +4,7 @@
 // cam1 normalized coordinates; 2 when cam1 did not match), left null-space
 // projection of H_f, chi-squared gate, QR compression, symmetric update.
 #include <Eigen/Geometry>
+#include <map>
 #include <vector>
 
 #include "msckf/chi2.h"
@@ -38,6 +39,23 @@ bool featureJacobian(const Feature& f, const FilterState& x, const std::vector<i
 
 /// Mahalanobis distance r^T (H P H^T + sigma2 I)^-1 r of one feature.
 double mahalanobis(const FeatureJacobian& fj, const FilterState& x, double sigma2);
+
+/// Gating many features against one state: caches the Cholesky factor L of
+/// the clone-block covariance P_kk = L L^T per clone set (tracks that end
+/// together share their clones), so that each feature costs B = H L and
+/// S = B B^T + sigma2 I instead of a dense H P_kk H^T. The state must not
+/// change while the gate is in use (updateWindow gates, then updates).
+class FeatureGate {
+ public:
+  FeatureGate(const FilterState& x, double sigma2) : x_(x), sigma2_(sigma2) {}
+  /// Same value as mahalanobis(fj, x, sigma2).
+  double mahalanobis(const FeatureJacobian& fj);
+
+ private:
+  const FilterState& x_;
+  double sigma2_;
+  std::map<std::vector<int64_t>, Eigen::MatrixXd> factors_;  ///< clone set -> L (empty if P_kk not PD)
+};
 
 /// Stacks the features' measurements, compresses them by QR when there are
 /// more rows than clone columns (Mourikis eq. 26-28), and applies the EKF

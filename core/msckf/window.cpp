@@ -21,7 +21,7 @@ namespace {
 // Triangulates (if needed), builds the projected Jacobian on `clone_ids` and
 // gates it. Returns true and appends to `out` when the feature passes.
 bool gateFeature(Feature& f, const FilterState& x, const std::vector<int64_t>& clone_ids, const UpdateContext& ctx,
-                 std::vector<FeatureJacobian>& out, UpdateStats& stats) {
+                 FeatureGate& gate, std::vector<FeatureJacobian>& out, UpdateStats& stats) {
   if (!f.initialized) {
     const std::vector<View> views = collectViews(f, x.clones, ctx.T_C1_C0);
     Eigen::Vector3d p_G;
@@ -39,7 +39,7 @@ bool gateFeature(Feature& f, const FilterState& x, const std::vector<int64_t>& c
   }
   ++stats.candidates;
   const int dof = static_cast<int>(fj.r.size());
-  const double gamma = mahalanobis(fj, x, ctx.sigma2);
+  const double gamma = gate.mahalanobis(fj);
   if (!(gamma < (*ctx.chi2)(dof))) {
     ++stats.chi2_rejected;
     return false;
@@ -83,6 +83,7 @@ UpdateStats updateWindow(FilterState& x, FeatureMap& features, const std::vector
                          double tracking_rate, const UpdateContext& ctx) {
   UpdateStats stats;
   std::vector<FeatureJacobian> jacobians;
+  FeatureGate gate(x, ctx.sigma2);
   // 1. Finished tracks, on every clone still in the window.
   std::vector<uint64_t> finished;
   for (auto& [id, f] : features) {
@@ -92,7 +93,7 @@ UpdateStats updateWindow(FilterState& x, FeatureMap& features, const std::vector
     for (const auto& kv : f.observations)
       if (x.clones.count(kv.first)) clone_ids.push_back(kv.first);
     if (static_cast<int>(clone_ids.size()) < ctx.config->min_track_length) continue;
-    gateFeature(f, x, clone_ids, ctx, jacobians, stats);
+    gateFeature(f, x, clone_ids, ctx, gate, jacobians, stats);
   }
   for (const uint64_t id : finished) features.erase(id);
 
@@ -106,7 +107,7 @@ UpdateStats updateWindow(FilterState& x, FeatureMap& features, const std::vector
     for (const int64_t t : remove)
       if (f.observations.count(t)) involved.push_back(t);
     if (involved.size() < 2) continue;  // one view of a feature says nothing on its own
-    gateFeature(f, x, involved, ctx, jacobians, stats);
+    gateFeature(f, x, involved, ctx, gate, jacobians, stats);
   }
 
   if (!jacobians.empty()) visualUpdate(x, jacobians, ctx.sigma2);

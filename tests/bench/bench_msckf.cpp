@@ -13,6 +13,7 @@
 #include "dataset/calibration.h"
 #include "msckf/estimator.h"
 #include "msckf/sim.h"
+#include "msckf/update.h"
 
 namespace {
 
@@ -75,6 +76,69 @@ void BM_MsckfFrameNoOc(benchmark::State& state) {
   runSequence(state, cfg);
 }
 BENCHMARK(BM_MsckfFrameNoOc)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Chi-squared gating of the tracks that end in one frame: 30 features, each
+// seen in stereo in all 20 clones of the window (the costly case at p99).
+// Dense: H P_kk H^T per feature; cached: one Cholesky factor of P_kk shared.
+struct GateProblem {
+  lmsckf::msckf::FilterState x;
+  std::vector<lmsckf::msckf::FeatureJacobian> features;
+};
+
+const GateProblem& gateProblem() {
+  static const GateProblem g = [] {
+    using namespace lmsckf::msckf;
+    GateProblem p;
+    const int clones = 20;
+    for (int k = 0; k < clones; ++k) {
+      CamState c;
+      c.t_ns = k;
+      c.p_G_C0 = Eigen::Vector3d(0.05 * k, 0.01 * k, 0.0);
+      c.p_G_C0_null = c.p_G_C0;
+      p.x.clones.emplace(k, c);
+    }
+    const int n = p.x.dim();
+    const Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n) * 1e-3;
+    p.x.P = A * A.transpose() + Eigen::MatrixXd::Identity(n, n) * 1e-6;
+    Eigen::Isometry3d T_C1_C0 = Eigen::Isometry3d::Identity();
+    T_C1_C0.translation() = Eigen::Vector3d(-0.11, 0.0, 0.0);
+    std::vector<int64_t> ids;
+    for (int k = 0; k < clones; ++k) ids.push_back(k);
+    for (int i = 0; i < 30; ++i) {
+      Feature f;
+      f.p_G = Eigen::Vector3d(0.3 * (i % 6) - 0.8, 0.2 * (i / 6) - 0.5, 4.0 + 0.1 * i);
+      for (const auto& [t, c] : p.x.clones) {
+        const Eigen::Vector3d p0 = c.R_C0_G() * (f.p_G - c.p_G_C0), p1 = T_C1_C0 * p0;
+        StereoObservation z;
+        z.xy0 = p0.head<2>() / p0.z() + Eigen::Vector2d(1e-3, -1e-3);
+        z.has_cam1 = true;
+        z.xy1 = p1.head<2>() / p1.z();
+        f.observations[t] = z;
+      }
+      FeatureJacobian fj;
+      featureJacobian(f, p.x, ids, T_C1_C0, true, Eigen::Vector3d(0, 0, -9.81), fj);
+      p.features.push_back(fj);
+    }
+    return p;
+  }();
+  return g;
+}
+
+void BM_GateDense(benchmark::State& state) {
+  const GateProblem& g = gateProblem();
+  for (auto _ : state)
+    for (const auto& fj : g.features) benchmark::DoNotOptimize(lmsckf::msckf::mahalanobis(fj, g.x, 1e-5));
+}
+BENCHMARK(BM_GateDense)->Unit(benchmark::kMillisecond);
+
+void BM_GateCached(benchmark::State& state) {
+  const GateProblem& g = gateProblem();
+  for (auto _ : state) {
+    lmsckf::msckf::FeatureGate gate(g.x, 1e-5);
+    for (const auto& fj : g.features) benchmark::DoNotOptimize(gate.mahalanobis(fj));
+  }
+}
+BENCHMARK(BM_GateCached)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

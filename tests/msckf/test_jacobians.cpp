@@ -204,5 +204,26 @@ TEST(MsckfJacobians, Chi2GateRejectsACorruptedObservation) {
   EXPECT_GT(bad, chi2(static_cast<int>(fj.r.size())));
 }
 
+TEST(MsckfJacobians, CachedGateEqualsTheDenseMahalanobis) {
+  Scene sc = makeScene();
+  // A correlated, positive-definite covariance (not diagonal: the factor matters).
+  const int n = sc.x.dim();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n) * 1e-3;
+  sc.x.P = A * A.transpose() + Eigen::MatrixXd::Identity(n, n) * 1e-6;
+  const Eigen::Vector3d g(0, 0, -9.81);
+  const double sigma2 = std::pow(1.0 / 458.0, 2);
+  sc.f.p_G = sc.p_true;
+  sc.f.observations[3].xy0.x() += 3.0 / 458.0;  // a 3 px error: a residual the gate sees
+  FeatureGate gate(sc.x, sigma2);
+  for (const std::vector<int64_t>& ids :
+       {std::vector<int64_t>{0, 1, 2, 3, 4}, std::vector<int64_t>{1, 3, 4}, std::vector<int64_t>{0, 1, 2, 3, 4}}) {
+    FeatureJacobian fj;
+    ASSERT_TRUE(featureJacobian(sc.f, sc.x, ids, sc.T_C1_C0, true, g, fj));
+    const double dense = mahalanobis(fj, sc.x, sigma2);
+    EXPECT_GT(dense, 1.0);
+    EXPECT_NEAR(gate.mahalanobis(fj), dense, 1e-9 * dense) << ids.size() << " clones";
+  }
+}
+
 }  // namespace
 }  // namespace lmsckf::msckf
