@@ -48,6 +48,11 @@ int domainId() {
   return 1 + (getpid() * 7 + 101) % 232;
 }
 
+/// This test's own topic names (a test on a colliding domain id cannot cross-talk).
+std::string ownTopic(const std::string& ros_name) {
+  return "/bagtest" + std::to_string(getpid()) + ros_name;
+}
+
 struct Received {
   std::vector<int64_t> cam0_ns, cam1_ns;
   std::vector<std::string> cam0, cam1;  ///< "WxH:" + pixels
@@ -71,7 +76,7 @@ Received replayAndReceive(const std::string& dataset, const std::string& log) {
   std::condition_variable cv;
   Received got;
   bool done = false;
-  Reader<sensor_msgs::msg::Image> r0(participant, rosTopic(topic::kCam0Raw), StreamQos::sensor(true, 100),
+  Reader<sensor_msgs::msg::Image> r0(participant, rosTopic(ownTopic(topic::kCam0Raw)), StreamQos::sensor(true, 100),
                                      [&](const sensor_msgs::msg::Image& msg, const fdds::SampleInfo&) {
                                        {
                                          std::lock_guard<std::mutex> lock(m);
@@ -80,18 +85,19 @@ Received replayAndReceive(const std::string& dataset, const std::string& log) {
                                        }
                                        cv.notify_all();
                                      });
-  Reader<sensor_msgs::msg::Image> r1(participant, rosTopic(topic::kCam1Raw), StreamQos::sensor(true, 100),
+  Reader<sensor_msgs::msg::Image> r1(participant, rosTopic(ownTopic(topic::kCam1Raw)), StreamQos::sensor(true, 100),
                                      [&](const sensor_msgs::msg::Image& msg, const fdds::SampleInfo&) {
                                        std::lock_guard<std::mutex> lock(m);
                                        got.cam1_ns.push_back(fromTimeMsg(msg.header().stamp()));
                                        got.cam1.push_back(bytesOf(msg));
                                      });
-  Reader<sensor_msgs::msg::Imu> ri(participant, rosTopic(topic::kImu), StreamQos::sensor(true, 1000),
+  Reader<sensor_msgs::msg::Imu> ri(participant, rosTopic(ownTopic(topic::kImu)), StreamQos::sensor(true, 1000),
                                    [&](const sensor_msgs::msg::Imu& msg, const fdds::SampleInfo&) {
                                      std::lock_guard<std::mutex> lock(m);
                                      got.imu.push_back(fromImuMsg(msg, "imu0"));
                                    });
-  Writer<lmsckf_msgs::msg::FrameAck> acks(participant, rosTopic(topic::kFrameAck), StreamQos::sensor(true, 50));
+  Writer<lmsckf_msgs::msg::FrameAck> acks(participant, rosTopic(ownTopic(topic::kFrameAck)),
+                                          StreamQos::sensor(true, 50));
   // Acknowledges each received cam0 image (the backend's role in lossless mode).
   std::thread acker([&] {
     size_t acked = 0;
@@ -132,6 +138,10 @@ Received replayAndReceive(const std::string& dataset, const std::string& log) {
                                    "--no-progress",
                                    "--duration",
                                    "0.3"};
+  for (const std::string& t : {topic::kCam0Raw, topic::kCam1Raw, topic::kImu, topic::kFrameAck}) {
+    args.push_back("--remap");
+    args.push_back(t + ":=" + ownTopic(t));
+  }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
