@@ -126,6 +126,22 @@ TEST(RosbagSource, RealExcerptBagPlaysLikeTheFolder) {
   fs::remove(bag);
 }
 
+TEST(RosbagSource, RealMicroSequenceBagPlaysLikeTheFolder) {
+  LMSCKF_REQUIRE_SHARED_DATA(shared);
+  const std::string dir = shared + "/euroc_v101_micro";
+  const fs::path bag = tempPath("micro.bag");
+  const BagWriteSummary w = writeFolderToBag(dir, bag.string());
+  const EurocFolderSource folder(dir);
+  const auto src = RosbagSource::open(bag.string());
+  EXPECT_EQ(w.cam0, folder.dataset().cam0().size());
+  EXPECT_EQ(src->frameStamps(), folder.frameStamps());
+  const Recorded a = record(folder), b = record(*src);
+  EXPECT_GT(a.cam0.size(), 50u);
+  EXPECT_EQ(a.imu.size(), w.imu);
+  expectIdentical(a, b);
+  fs::remove(bag);
+}
+
 TEST(RosbagSource, SyntheticClipBagFromTheToolPlaysLikeTheFolder) {
   const fs::path dir = tempPath("synth"), bag = tempPath("synth.bag");
   fs::remove_all(dir);
