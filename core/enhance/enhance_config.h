@@ -30,7 +30,7 @@ struct HomomorphicParams {
   double r_h = 1.6;  ///< high-frequency gain (paper: 1.6)
   double r_l = 0.3;  ///< low-frequency gain, H at DC (paper: 0.3)
   double c = 1.5;    ///< sharpness of the transition (paper: 1.5)
-  double d0 = 5.0;  ///< cut-off in DCT index units (chosen by measurement, docs/enhance.md)
+  double d0 = 5.0;   ///< cut-off in DCT index units (chosen by measurement, docs/enhance.md)
   /// The filtered image exp(h)-1 is stretched linearly to [0,255] between these
   /// percentiles of the two images' pooled values (robust to single hot pixels).
   double stretch_low_pct = 0.5;
