@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "track/grid_detector.h"
+#include "track/patch_ncc.h"
 #include "track/stereo_geometry.h"
 #include "track/two_point_ransac.h"
 
@@ -134,6 +135,21 @@ void StereoTracker::trackTemporal(const std::vector<Track>& prev, int64_t t_ns, 
   cur.clear();
   if (prev.empty()) return;
 
+  // Gain compensation: the whole image got brighter or darker (a light ramp,
+  // auto-exposure); KLT's SSD would pull the patch towards whatever matches
+  // the new brightness, so the previous image is rescaled to the current gain.
+  const std::vector<cv::Mat>* prev_pyr = &prev_pyr0_;
+  if (config_.klt_gain_compensation && prev_mean_grey_ > 1.0 && cur_mean_grey_ > 1.0) {
+    const double gain = cur_mean_grey_ / prev_mean_grey_;
+    if (std::abs(gain - 1.0) > 0.02) {
+      cv::Mat scaled;
+      prev_pyr0_[0].convertTo(scaled, -1, gain, 0.0);
+      buildPyramid(scaled, gain_pyr0_, true);
+      prev_pyr = &gain_pyr0_;
+      stats_.gain_compensated = true;
+    }
+  }
+
   std::vector<cv::Point2f> p_prev(prev.size()), p_cur(prev.size()), p_pred(prev.size());
   for (size_t i = 0; i < prev.size(); ++i) {
     p_prev[i] = prev[i].uv0;
@@ -142,7 +158,7 @@ void StereoTracker::trackTemporal(const std::vector<Track>& prev, int64_t t_ns, 
   }
   std::vector<uchar> status;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(prev_pyr0_, pyr0_, p_prev, p_cur, status, err, win_, config_.pyramid_levels, term_,
+  cv::calcOpticalFlowPyrLK(*prev_pyr, pyr0_, p_prev, p_cur, status, err, win_, config_.pyramid_levels, term_,
                            cv::OPTFLOW_USE_INITIAL_FLOW, config_.klt_min_eig);
   const cv::Mat& img0 = pyr0_[0];
   std::vector<size_t> keep;
@@ -163,7 +179,7 @@ void StereoTracker::trackTemporal(const std::vector<Track>& prev, int64_t t_ns, 
     std::vector<uchar> st2;
     // Seeded at the original position, a correct track returns within a pixel:
     // one pyramid level suffices, and a wrong one fails to come back anyway.
-    cv::calcOpticalFlowPyrLK(pyr0_, prev_pyr0_, fwd, back, st2, err, win_, std::min(1, config_.pyramid_levels), term_,
+    cv::calcOpticalFlowPyrLK(pyr0_, *prev_pyr, fwd, back, st2, err, win_, std::min(1, config_.pyramid_levels), term_,
                              cv::OPTFLOW_USE_INITIAL_FLOW, config_.klt_min_eig);
     std::vector<size_t> kept2;
     kept2.reserve(keep.size());
@@ -207,6 +223,8 @@ void StereoTracker::trackTemporal(const std::vector<Track>& prev, int64_t t_ns, 
   }
   std::vector<double> pred_err;
   pred_err.reserve(keep.size());
+  std::vector<size_t> prev_index;
+  prev_index.reserve(keep.size());
   for (size_t k = 0; k < keep.size(); ++k) {
     if (!inlier[k]) {
       ++stats_.rejected_ransac_cam0;
@@ -220,9 +238,48 @@ void StereoTracker::trackTemporal(const std::vector<Track>& prev, int64_t t_ns, 
     const cv::Point2f d = p_cur[i] - p_pred[i];
     pred_err.push_back(std::hypot(d.x, d.y));
     cur.push_back(t);
+    prev_index.push_back(i);
   }
+  checkTemporalAppearance(p_prev, (*prev_pyr)[0], cur, prev_index);
   stats_.tracked = int(cur.size());
   stats_.prediction_error_px_median = median(pred_err);
+}
+
+double StereoTracker::meanGrey(const cv::Mat& img) {
+  // Every 8th pixel of every 8th row: the gain, not the exact mean, is wanted.
+  uint64_t sum = 0, n = 0;
+  for (int v = 4; v < img.rows; v += 8) {
+    const uint8_t* row = img.ptr<uint8_t>(v);
+    for (int u = 4; u < img.cols; u += 8) sum += row[u], ++n;
+  }
+  return n > 0 ? double(sum) / double(n) : 0.0;
+}
+
+void StereoTracker::checkTemporalAppearance(const std::vector<cv::Point2f>& p_prev, const cv::Mat& prev_img,
+                                            std::vector<Track>& cur, const std::vector<size_t>& prev_index) {
+  if (!(config_.temporal_min_zncc > 0.0) && !(config_.birth_min_zncc > 0.0)) return;
+  const int r = config_.klt_window_px / 2, n = (2 * r + 1) * (2 * r + 1);
+  patch_a_.resize(size_t(n));
+  patch_b_.resize(size_t(n));
+  const cv::Mat& img = pyr0_[0];
+  size_t out = 0;
+  for (size_t j = 0; j < cur.size(); ++j) {
+    bool ok = true;
+    // A patch that does not fit (near the border) cannot be judged: kept.
+    if (samplePatch(img, cur[j].uv0, r, patch_b_.data())) {
+      if (config_.temporal_min_zncc > 0.0 && samplePatch(prev_img, p_prev[prev_index[j]], r, patch_a_.data()))
+        ok = zncc(patch_a_.data(), patch_b_.data(), n) >= config_.temporal_min_zncc;
+      if (ok && config_.birth_min_zncc > 0.0 && cur[j].birth_patch && int(cur[j].birth_patch->size()) == n)
+        ok = zncc(cur[j].birth_patch->data(), patch_b_.data(), n) >= config_.birth_min_zncc;
+    }
+    if (!ok) {
+      ++stats_.rejected_zncc_temporal;
+      continue;
+    }
+    if (out != j) cur[out] = std::move(cur[j]);
+    ++out;
+  }
+  cur.resize(out);
 }
 
 void StereoTracker::pruneAndExpire(std::vector<Track>& tracks) {
@@ -266,11 +323,16 @@ void StereoTracker::addNewFeatures(const cv::Mat& cam0, std::vector<Track>& trac
   for (const auto& b : blocked_) blocked.push_back(b.first);
   const std::vector<cv::Point2f> pts = detectInGrid(cam0, existing, config_, nullptr, blocked);
   stats_.detected = int(pts.size());
+  const int r = config_.klt_window_px / 2, side = 2 * r + 1;
   for (const cv::Point2f& p : pts) {
     Track t;
     t.age = 1;
     t.uv0 = p;
     t.xy0 = calib_.cam0.model.pixelToNormalized(toEigen(p));
+    if (config_.birth_min_zncc > 0.0) {
+      auto patch = std::make_shared<std::vector<float>>(size_t(side * side));
+      if (samplePatch(cam0, p, r, patch->data())) t.birth_patch = std::move(patch);
+    }
     tracks.push_back(t);
   }
 }
@@ -370,7 +432,11 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
     }
   }
 
+  const cv::Mat& img0 = pyr0_[0];
   const cv::Mat& img1 = pyr1_[0];
+  const int zr = config_.klt_window_px / 2, zn = (2 * zr + 1) * (2 * zr + 1);
+  patch_a_.resize(size_t(zn));
+  patch_b_.resize(size_t(zn));
   std::vector<double> epi;
   epi.reserve(n);
   for (size_t i = 0; i < n; ++i) {
@@ -396,6 +462,15 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
     const bool far = !depth || (*depth < 0.0 && disparity_px > -1.0);
     if (!far && *depth < config_.stereo_min_depth_m) {
       ++stats_.rejected_depth;
+      continue;
+    }
+    // Appearance: KLT minimises SSD from its seed and can settle on different
+    // structure along the epipolar line (the epipolar test cannot see that);
+    // the true match correlates at ~0.98, such false ones at ~0.5.
+    if (config_.stereo_min_zncc > 0.0 && samplePatch(img0, p0[i], zr, patch_a_.data()) &&
+        samplePatch(img1, p1[i], zr, patch_b_.data()) &&
+        zncc(patch_a_.data(), patch_b_.data(), zn) < config_.stereo_min_zncc) {
+      ++stats_.rejected_zncc_stereo;
       continue;
     }
     tracks[i].has_cam1 = true;
@@ -468,6 +543,7 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
   stats_.frame_index = frame_index_;
   stats_.has_cam1 = has_cam1;
 
+  if (config_.klt_gain_compensation) cur_mean_grey_ = meanGrey(images.cam0);
   buildPyramid(images.cam0, pyr0_, true);                 // source of temporal (next frame), stereo and backward KLT
   if (has_cam1) buildPyramid(images.cam1, pyr1_, false);  // only ever a KLT target
   auto t_phase = std::chrono::steady_clock::now();
@@ -515,6 +591,7 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
 
   tracks_.swap(tracks);
   std::swap(prev_pyr0_, pyr0_);
+  prev_mean_grey_ = cur_mean_grey_;
   prev_t_ns_ = images.t_ns;
   has_prev_ = true;
   ++frame_index_;

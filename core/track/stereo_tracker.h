@@ -19,6 +19,7 @@
 //  6. left -> right KLT seeded by the stereo extrinsics and the previous depth,
 //     epipolar check E = [t]x R, depth check; two-point RANSAC on cam1.
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <random>
 #include <vector>
@@ -66,11 +67,19 @@ class StereoTracker {
     cv::Point2f uv1;
     Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();
     double depth_m = 0.0;  ///< cam0 depth from the last stereo match, 0 = unknown
+    /// cam0 patch (KLT window) where the track was born, for birth_min_zncc.
+    std::shared_ptr<const std::vector<float>> birth_patch;
   };
 
   void checkImage(const cv::Mat& img, const CameraModel& model, const char* which, int64_t t_ns) const;
   void buildPyramid(const cv::Mat& img, std::vector<cv::Mat>& pyr, bool with_derivatives) const;
   void trackTemporal(const std::vector<Track>& prev, int64_t t_ns, std::vector<Track>& cur);
+  /// Drops tracks whose patch no longer looks like the previous one or the
+  /// one at birth (temporal_min_zncc, birth_min_zncc).
+  void checkTemporalAppearance(const std::vector<cv::Point2f>& p_prev, const cv::Mat& prev_img, std::vector<Track>& cur,
+                               const std::vector<size_t>& prev_index);
+  /// Mean grey on a sparse grid (the gain estimate of klt_gain_compensation).
+  static double meanGrey(const cv::Mat& img);
   void pruneAndExpire(std::vector<Track>& tracks);
   void addNewFeatures(const cv::Mat& cam0, std::vector<Track>& tracks);
   void matchStereo(std::vector<Track>& tracks, const std::vector<Track>& prev, bool has_cam1);
@@ -91,6 +100,9 @@ class StereoTracker {
   bool has_prev_ = false;
   int64_t prev_t_ns_ = 0;
   std::vector<cv::Mat> prev_pyr0_;
+  double prev_mean_grey_ = 0.0;
+  std::vector<cv::Mat> gain_pyr0_;  ///< previous image rescaled to the current gain (scratch)
+  double cur_mean_grey_ = 0.0;
   std::vector<Track> tracks_;
   uint64_t next_id_ = 1;
   uint64_t frame_index_ = 0;
@@ -99,6 +111,7 @@ class StereoTracker {
 
   // Scratch reused across frames (no reallocation in steady state).
   std::vector<cv::Mat> pyr0_, pyr1_;
+  std::vector<float> patch_a_, patch_b_;
   Eigen::Matrix3d R_C0cur_C0prev_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d R_C1cur_C1prev_ = Eigen::Matrix3d::Identity();
   bool prior_ = false;

@@ -23,10 +23,14 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.read("forward_backward_check", c.forward_backward_check);
   n.readInRange("forward_backward_px", c.forward_backward_px, 0.01, 100.0);
   n.readInRange("track_border_px", c.track_border_px, 0, 200);
+  n.read("klt_gain_compensation", c.klt_gain_compensation);
+  n.readInRange("temporal_min_zncc", c.temporal_min_zncc, 0.0, 1.0);
+  n.readInRange("birth_min_zncc", c.birth_min_zncc, 0.0, 1.0);
   n.readInRange("stereo_epipolar_px", c.stereo_epipolar_px, 0.01, 100.0);
   n.readInRange("stereo_default_depth_m", c.stereo_default_depth_m, 0.0, 1e4);
   n.readInRange("stereo_ambiguity_depth_m", c.stereo_ambiguity_depth_m, 0.0, 1e4);
   n.readInRange("stereo_min_depth_m", c.stereo_min_depth_m, 0.0, 1e3);
+  n.readInRange("stereo_min_zncc", c.stereo_min_zncc, 0.0, 1.0);
   n.read("require_stereo_for_new", c.require_stereo_for_new);
   n.readInRange("ransac_threshold_px", c.ransac_threshold_px, 0.01, 100.0);
   n.readInRange("ransac_max_iterations", c.ransac_max_iterations, 1, 100000);
@@ -57,6 +61,8 @@ void TrackerConfig::validate(const std::string& source) const {
   if (!(ransac_confidence > 0.0 && ransac_confidence < 1.0)) bad("ransac_confidence must be in (0, 1)");
   if (ransac_max_iterations < 1) bad("ransac_max_iterations must be >= 1");
   if (!(imu_max_gap_s > 0.0)) bad("imu_max_gap_s must be positive");
+  for (const double z : {temporal_min_zncc, birth_min_zncc, stereo_min_zncc})
+    if (!(z >= 0.0 && z <= 1.0)) bad("temporal_min_zncc, birth_min_zncc and stereo_min_zncc must be in [0, 1]");
   if (imu_buffer_size < 10) bad("imu_buffer_size must be >= 10");
 }
 

@@ -31,6 +31,18 @@ struct TrackerConfig {
   bool forward_backward_check = true;  ///< track back cur->prev, reject if it does not return
   double forward_backward_px = 1.0;    ///< max |back-tracked - original| (px)
   int track_border_px = 3;             ///< tracks closer than this to the border are dropped
+  /// Scale the previous image by the ratio of the frames' mean grey before
+  /// temporal KLT when it differs from 1 by more than 2 %: KLT minimises a
+  /// plain SSD, and in a light ramp (30 % darker per frame) it slides off by
+  /// a pixel or jumps to a look-alike.
+  bool klt_gain_compensation = true;
+  // Appearance checks (ZNCC over the KLT window, gain-invariant; 0 = off).
+  /// Patch at the tracked position vs the patch at the previous position.
+  double temporal_min_zncc = 0.9;
+  /// Patch at the tracked position vs the patch where the track was born:
+  /// catches a track that slowly slid off its point (drift, or a corner whose
+  /// background changes behind an occluding edge).
+  double birth_min_zncc = 0.92;
 
   // --- Stereo (left -> right), checked against the epipolar constraint ----
   double stereo_epipolar_px = 2.0;      ///< max distance to the epipolar line in cam1 (px)
@@ -38,7 +50,10 @@ struct TrackerConfig {
   /// New features are matched a second time from a seed at this depth and
   /// dropped when the two matches disagree (periodic texture); 0 = off.
   double stereo_ambiguity_depth_m = 0.0;
-  double stereo_min_depth_m = 0.1;     ///< a match implying a closer point is rejected
+  double stereo_min_depth_m = 0.1;  ///< a match implying a closer point is rejected
+  /// cam0 patch vs cam1 patch at the match (0 = off): a KLT that converged
+  /// on different structure along the epipolar line passes the epipolar test.
+  double stereo_min_zncc = 0.9;
   bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
 
   // --- Temporal outlier rejection: gyro-aided two-point RANSAC -------------

@@ -10,7 +10,8 @@ std::string TrackerStats::csvHeader() {
          "prediction_error_px_median,detected,new_features,stereo_attempted,stereo_matched,stereo_lost_klt,"
          "rejected_epipolar,rejected_depth,rejected_ambiguous,stereo_epipolar_px_median,features_out,features_out_"
          "stereo,time_ms,"
-         "time_pyramid_ms,time_temporal_ms,time_detect_ms,time_stereo_ms";
+         "time_pyramid_ms,time_temporal_ms,time_detect_ms,time_stereo_ms,rejected_zncc_temporal,gain_compensated,"
+         "rejected_zncc_stereo";
 }
 
 std::string TrackerStats::csvRow() const {
@@ -23,7 +24,7 @@ std::string TrackerStats::csvRow() const {
      << stereo_matched << ',' << stereo_lost_klt << ',' << rejected_epipolar << ',' << rejected_depth << ','
      << rejected_ambiguous << ',' << stereo_epipolar_px_median << ',' << features_out << ',' << features_out_stereo
      << ',' << time_ms << ',' << time_pyramid_ms << ',' << time_temporal_ms << ',' << time_detect_ms << ','
-     << time_stereo_ms;
+     << time_stereo_ms << ',' << rejected_zncc_temporal << ',' << int(gain_compensated) << ',' << rejected_zncc_stereo;
   return os.str();
 }
 

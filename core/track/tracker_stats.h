@@ -23,6 +23,8 @@ struct TrackerStats {
   int lost_klt = 0;   ///< KLT did not converge or left the image
   int rejected_forward_backward = 0;
   int rejected_ransac_cam0 = 0;
+  int rejected_zncc_temporal = 0;            ///< patch unlike the previous one or the one at birth
+  bool gain_compensated = false;             ///< previous image rescaled to this frame's mean grey
   int rejected_ransac_cam1 = 0;              ///< cam1 observation dropped (track kept mono)
   int pruned_grid = 0;                       ///< removed to keep the per-cell budget / max_features
   int expired_age = 0;                       ///< reached max_track_age
@@ -39,6 +41,7 @@ struct TrackerStats {
   int rejected_epipolar = 0;
   int rejected_depth = 0;                   ///< behind the camera / too close
   int rejected_ambiguous = 0;               ///< new feature whose near-seeded match landed elsewhere
+  int rejected_zncc_stereo = 0;             ///< cam1 patch unlike the cam0 patch
   double stereo_epipolar_px_median = -1.0;  ///< over accepted matches, -1 if none
 
   // Output

@@ -21,12 +21,16 @@ klt_min_eig: 0.0001
 forward_backward_check: true
 forward_backward_px: 1.0
 track_border_px: 3
+klt_gain_compensation: true # previous image rescaled to the current mean grey before KLT (light ramps)
+temporal_min_zncc: 0.9      # KLT window ZNCC, tracked vs previous patch (0 = off)
+birth_min_zncc: 0.92        # KLT window ZNCC, tracked vs the patch at the track's birth (0 = off)
 
 # Stereo matching, left -> right, epipolar check E = [t]x R
 stereo_epipolar_px: 2.0
 stereo_default_depth_m: 0.0   # seed depth for new features; 0 = infinitely far
 stereo_ambiguity_depth_m: 0.0 # >0: new features matched again from a seed at this depth must agree; 0 = off
 stereo_min_depth_m: 0.1
+stereo_min_zncc: 0.9          # KLT window ZNCC, cam0 vs cam1 patch (0 = off)
 require_stereo_for_new: true
 
 # Gyro-aided two-point RANSAC on both cameras

@@ -3,6 +3,8 @@
 // continuation, IMU gaps and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <opencv2/imgproc.hpp>
 #include <set>
@@ -187,4 +189,68 @@ TEST(StereoTrackerSynthetic, GridBudgetAndMaxFeaturesHold) {
     std::set<uint64_t> ids;
     for (const auto& o : f.features) EXPECT_TRUE(ids.insert(o.id).second);
   }
+}
+
+// A light ramp (each frame 35 % darker, like the synthetic dark episodes'
+// 0.4 s ramps at 20 Hz): with gain compensation KLT tracks as in constant
+// light; the appearance checks are gain-invariant and reject nothing.
+TEST(StereoTrackerSynthetic, LightRampIsGainCompensated) {
+  const RotationScene sc;
+  auto ramp = [&](int k) {
+    StereoImages s = sc.frame(k);
+    const double g = std::pow(0.65, k);
+    s.cam0.convertTo(s.cam0, -1, g, 0.0);
+    s.cam1.convertTo(s.cam1, -1, g, 0.0);
+    return s;
+  };
+  auto run = [&](bool compensate, std::vector<double>& err, int& zncc_rejected) {
+    TrackerConfig cfg;
+    cfg.klt_gain_compensation = compensate;
+    StereoTracker tracker(sc.calib, cfg);
+    sc.feedImu(tracker, kT0 - 20'000'000, kT0 + 4 * kDt);
+    std::map<uint64_t, Eigen::Vector2d> first;
+    for (const auto& f : tracker.track(ramp(0)).features) first[f.id] = f.uv0_px;
+    zncc_rejected = 0;
+    for (int k = 1; k <= 3; ++k) {
+      const FeatureFrame fk = tracker.track(ramp(k));
+      EXPECT_EQ(tracker.lastStats().gain_compensated, compensate);
+      zncc_rejected += tracker.lastStats().rejected_zncc_temporal;
+      for (const auto& f : fk.features)
+        if (first.count(f.id) && k == 3) err.push_back((f.uv0_px - sc.truthPixel(first[f.id], k)).norm());
+    }
+  };
+  std::vector<double> err_on, err_off;
+  int rej_on = 0, rej_off = 0;
+  run(true, err_on, rej_on);
+  run(false, err_off, rej_off);
+  ASSERT_GT(err_on.size(), 120u);
+  EXPECT_LT(median(err_on), 0.25);
+  EXPECT_LT(*std::max_element(err_on.begin(), err_on.end()), 1.0);
+  EXPECT_LE(rej_on, 3);
+  // Without compensation the same ramp costs tracks or accuracy.
+  EXPECT_TRUE(err_off.size() < err_on.size() || median(err_off) > median(err_on));
+}
+
+// A right image of unrelated texture: whatever KLT settles on along the
+// epipolar band is not the left patch; the ZNCC test rejects it.
+TEST(StereoTrackerSynthetic, StereoZnccRejectsUnrelatedRightImage) {
+  const RotationScene sc;
+  const cv::Mat other = test::proceduralTexture(752, 480, 99);
+  auto count = [&](double min_zncc, int& rejected) {
+    TrackerConfig cfg;
+    cfg.stereo_min_zncc = min_zncc;
+    cfg.require_stereo_for_new = false;
+    StereoTracker tracker(sc.calib, cfg);
+    StereoImages s = sc.frame(0);
+    s.cam1 = other;
+    tracker.track(s);
+    rejected = tracker.lastStats().rejected_zncc_stereo;
+    return tracker.lastStats().stereo_matched;
+  };
+  int rej_on = 0, rej_off = 0;
+  const int on = count(0.9, rej_on), off = count(0.0, rej_off);
+  EXPECT_EQ(rej_off, 0);
+  EXPECT_GT(off, 5);  // false matches inside the 2 px epipolar band
+  EXPECT_LE(on, 2);
+  EXPECT_GE(rej_on, off - 2);
 }

@@ -21,6 +21,12 @@ TEST(TrackerConfig, ReadsKeys) {
   EXPECT_EQ(c.fast_threshold, 25);
   EXPECT_FALSE(c.forward_backward_check);
   EXPECT_DOUBLE_EQ(c.stereo_epipolar_px, 1.5);
+  const TrackerConfig z = TrackerConfig::fromYaml(ConfigNode::parse(
+      "klt_gain_compensation: false\ntemporal_min_zncc: 0.5\nbirth_min_zncc: 0\nstereo_min_zncc: 0.95\n"));
+  EXPECT_FALSE(z.klt_gain_compensation);
+  EXPECT_DOUBLE_EQ(z.temporal_min_zncc, 0.5);
+  EXPECT_DOUBLE_EQ(z.birth_min_zncc, 0.0);
+  EXPECT_DOUBLE_EQ(z.stereo_min_zncc, 0.95);
 }
 
 TEST(TrackerConfig, UnknownKeyIsAnErrorNamingIt) {
@@ -40,9 +46,14 @@ TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("ransac_confidence: 1.5\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_epipolar_px: -1\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("pyramid_levels: abc\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_min_zncc: 1.5\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("birth_min_zncc: -0.1\n")), ConfigError);
   TrackerConfig c;
   c.klt_window_px = 4;
   EXPECT_THROW(c.validate(), ConfigError);
+  TrackerConfig z;
+  z.temporal_min_zncc = 2.0;
+  EXPECT_THROW(z.validate(), ConfigError);
 }
 
 TEST(TrackerConfig, ShippedParameterFileLoads) {

@@ -1,0 +1,37 @@
+#include "track/patch_ncc.h"
+
+#include <cmath>
+
+namespace lmsckf::track {
+
+bool samplePatch(const cv::Mat& img, const cv::Point2f& p, int r, float* out) {
+  if (!(std::isfinite(p.x) && std::isfinite(p.y))) return false;
+  const int x0 = int(std::floor(p.x)), y0 = int(std::floor(p.y));
+  if (x0 - r < 0 || y0 - r < 0 || x0 + r + 1 >= img.cols || y0 + r + 1 >= img.rows) return false;
+  // One subpixel offset for the whole patch: four fixed weights.
+  const float ax = p.x - float(x0), ay = p.y - float(y0);
+  const float w00 = (1.f - ax) * (1.f - ay), w01 = ax * (1.f - ay), w10 = (1.f - ax) * ay, w11 = ax * ay;
+  const int side = 2 * r + 1;
+  for (int dy = -r; dy <= r; ++dy) {
+    const uint8_t* r0 = img.ptr<uint8_t>(y0 + dy) + (x0 - r);
+    const uint8_t* r1 = img.ptr<uint8_t>(y0 + dy + 1) + (x0 - r);
+    float* o = out + (dy + r) * side;
+    for (int k = 0; k < side; ++k) o[k] = w00 * r0[k] + w01 * r0[k + 1] + w10 * r1[k] + w11 * r1[k + 1];
+  }
+  return true;
+}
+
+double zncc(const float* a, const float* b, int n, double min_variance) {
+  if (n <= 0) return 0.0;
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = a[i], y = b[i];
+    sa += x, sb += y, saa += x * x, sbb += y * y, sab += x * y;
+  }
+  const double ma = sa / n, mb = sb / n;
+  const double va = saa / n - ma * ma, vb = sbb / n - mb * mb;
+  if (!(va >= min_variance && vb >= min_variance)) return 0.0;
+  return (sab / n - ma * mb) / std::sqrt(va * vb);
+}
+
+}  // namespace lmsckf::track
