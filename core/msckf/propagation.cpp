@@ -150,7 +150,7 @@ void applyToCrossCovariance(FilterState& x, const Matrix21d& Phi) {
 
 Matrix21d propagate(FilterState& x, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
                     const Eigen::Vector3d& g_G, bool observability_constraint) {
-  const Matrix21d Phi = propagateImuBlock(x, a, b, noise, g_G, observability_constraint);
+  Matrix21d Phi = propagateImuBlock(x, a, b, noise, g_G, observability_constraint);
   applyToCrossCovariance(x, Phi);
   return Phi;
 }
