@@ -49,7 +49,7 @@ init_sigma_acc_bias_mps2: 0.05
 
 # Gyro-bias corrector (core/bias) fusion: off | initial | continuous
 gyro_bias_fusion: initial
-gyro_bias_cov_scale: 1.0
+gyro_bias_cov_scale: 1.0        # continuous mode: 1 hurts on the dark twins, 1000 is harmless (docs/msckf.md)
 
 # Health: divergence detection and online reset
 reset_on_divergence: true
