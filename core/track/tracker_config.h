@@ -17,10 +17,13 @@ struct TrackerConfig {
   int max_features = 200;         ///< total cap on live tracks
   int fast_threshold = 10;        ///< FAST intensity threshold (grey levels)
   double min_distance_px = 12.0;  ///< new corners keep this distance to any live track
-  int detect_border_px = 10;
+  int detect_border_px = 10;      ///< no detection this close to the image border
   /// Candidates that found no stereo match block their spot for this many
   /// frames (0 = off): saves re-detecting and re-matching them every frame.
-  int detect_block_frames = 3;  ///< no detection this close to the image border
+  /// 10 (was 3): with the stereo ZNCC test more candidates fail, and their
+  /// full-pyramid stereo KLT is the tracker's largest cost on low-texture
+  /// EuRoC V1_01 (-1.1 ms/frame for 2 % fewer features).
+  int detect_block_frames = 10;
 
   // --- KLT (cv::calcOpticalFlowPyrLK on precomputed pyramids) -------------
   int klt_window_px = 15;  ///< square patch side (odd)
