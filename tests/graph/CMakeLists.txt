@@ -1,11 +1,13 @@
 # Component-graph tests: real processes (components, replay, listener) on a
-# per-test domain id with shared-memory transport.
+# per-test domain id with shared-memory transport (test_graph.cpp), and the
+# two-host graph in two network namespaces over UDP (test_graph_netns.cpp,
+# needs root: skips otherwise).
 if(NOT LMSCKF_BUILD_DDS)
   return()
 endif()
-lmsckf_gtest(NAME test_graph SOURCES test_graph.cpp DEPS lmsckf_dds TIMEOUT 240 LABELS graph)
+lmsckf_gtest(NAME test_graph SOURCES test_graph.cpp test_graph_netns.cpp DEPS lmsckf_dds TIMEOUT 240 LABELS graph)
 foreach(_t lmsckf_stereo_enhancer lmsckf_feature_tracker lmsckf_gyro_bias_corrector lmsckf_msckf_backend
-           lmsckf_replay lmsckf_odom_listener lmsckf_run lmsckf_synth_tool)
+           lmsckf_replay lmsckf_odom_listener lmsckf_run lmsckf_synth_tool lmsckf_launch)
   if(TARGET ${_t})
     add_dependencies(test_graph ${_t})
   endif()

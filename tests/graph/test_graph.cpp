@@ -5,105 +5,28 @@
 //    (transient-local durability).
 // Every process gets this test's own domain id (from the pid) and the
 // shared-memory-only transport, so parallel ctest runs cannot cross-talk.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <cmath>
 #include <condition_variable>
 #include <filesystem>
-#include <fstream>
-#include <map>
+#include <iostream>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "common/test_paths.h"
 #include "dds/conversions.h"
 #include "dds/endpoint.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
-
-extern char** environ;
+#include "graph/graph_test_support.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-const std::string kBin = LMSCKF_BIN_DIR;
-const std::string kSrc = LMSCKF_SOURCE_DIR;
-
-struct Child {
-  pid_t pid = -1;
-  std::string name;
-};
-
-Child spawn(const std::string& name, std::vector<std::string> args, const std::string& log) {
-  args.insert(args.begin(), kBin + "/" + name);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  Child c;
-  c.name = name;
-  if (posix_spawn(&c.pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) c.pid = -1;
-  posix_spawn_file_actions_destroy(&fa);
-  return c;
-}
-
-/// Waits for the child; SIGKILL after `timeout`. Returns the exit status (-1: killed/failed).
-int waitChild(const Child& c, std::chrono::seconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  int status = 0;
-  for (;;) {
-    const pid_t r = waitpid(c.pid, &status, WNOHANG);
-    if (r == c.pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (std::chrono::steady_clock::now() > end) {
-      kill(c.pid, SIGKILL);
-      waitpid(c.pid, &status, 0);
-      return -1;
-    }
-    // Polling a child's exit: waitpid has no timeout variant.
-    usleep(20000);
-  }
-}
-
-void stop(const Child& c) {
-  if (c.pid > 0) {
-    kill(c.pid, SIGINT);
-    waitChild(c, std::chrono::seconds(10));
-  }
-}
-
-std::map<long long, std::vector<double>> readTum(const std::string& file) {
-  std::map<long long, std::vector<double>> out;
-  std::ifstream in(file);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double t = 0;
-    std::vector<double> v(7);
-    ss >> t;
-    for (double& x : v) ss >> x;
-    if (ss) out[std::llround(t * 1e6)] = v;  // microsecond key
-  }
-  return out;
-}
-
-std::string slurp(const std::string& f) {
-  std::ifstream in(f);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using namespace lmsckf::test::graph;
 
 class Graph : public ::testing::Test {
  protected:
@@ -116,12 +39,10 @@ class Graph : public ::testing::Test {
     fs::create_directories(dir_);
     domain_ = std::to_string(1 + getpid() % 232);
     clip_ = (dir_ / "clip").string();
-    params_ = kSrc + "/launch_cfg/params/pipeline.yaml";
+    params_ = kParams;
     // A short clip (3 s) keeps the test at seconds; the synthetic generator is deterministic.
-    const Child synth = spawn(
-        "lmsckf_synth", {"--builtin", "demo", "--out", clip_, "--duration", "3", "--difficulty", "easy", "--force"},
-        (dir_ / "synth.log").string());
-    ASSERT_EQ(waitChild(synth, std::chrono::seconds(120)), 0) << slurp((dir_ / "synth.log").string());
+    const std::string err = makeClip(clip_, (dir_ / "synth.log").string());
+    ASSERT_TRUE(err.empty()) << err;
   }
   void TearDown() override {
     for (const Child& c : children_) stop(c);
@@ -154,9 +75,8 @@ class Graph : public ::testing::Test {
 
 TEST_F(Graph, LosslessReplayReproducesLmsckfRunAndLateListenerGetsOdometry) {
   const std::string ref = (dir_ / "ref.tum").string();
-  const Child run = spawn("lmsckf_run", {"--dataset", clip_, "--config", params_, "--out", ref, "--quiet"},
-                          (dir_ / "run.log").string());
-  ASSERT_EQ(waitChild(run, std::chrono::seconds(120)), 0) << slurp((dir_ / "run.log").string());
+  const std::string err = runReference(clip_, ref, (dir_ / "run.log").string());
+  ASSERT_TRUE(err.empty()) << err;
   const auto expected = readTum(ref);
   ASSERT_GT(expected.size(), 10u) << "lmsckf_run produced too few poses to compare";
 
@@ -178,17 +98,12 @@ TEST_F(Graph, LosslessReplayReproducesLmsckfRunAndLateListenerGetsOdometry) {
 
   const auto actual = readTum(got);
   ASSERT_EQ(actual.size(), expected.size());
-  double worst_m = 0.0;
-  for (const auto& [t_us, e] : expected) {
-    const auto it = actual.find(t_us);
-    ASSERT_NE(it, actual.end()) << "pose at t=" << t_us << " us missing from the graph's trajectory";
-    const double d = std::sqrt(std::pow(it->second[0] - e[0], 2) + std::pow(it->second[1] - e[1], 2) +
-                               std::pow(it->second[2] - e[2], 2));
-    worst_m = std::max(worst_m, d);
-  }
-  std::cout << "graph vs lmsckf_run: " << expected.size() << " poses, max position difference " << worst_m * 1e3
-            << " mm\n";
-  EXPECT_LE(worst_m, 1e-3);
+  const TrajectoryDiff diff = comparePositions(expected, actual);
+  ASSERT_TRUE(diff.missing_us.empty()) << "pose at t=" << diff.missing_us.front()
+                                       << " us missing from the graph's trajectory";
+  std::cout << "graph vs lmsckf_run: " << diff.compared << " poses, max position difference "
+            << diff.max_position_m * 1e3 << " mm\n";
+  EXPECT_LE(diff.max_position_m, 1e-3);
 
   // A listener joining after the run still gets odometry (transient local).
   const std::string late = (dir_ / "late.tum").string();
