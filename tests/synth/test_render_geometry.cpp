@@ -2,7 +2,9 @@
 // projected with CameraModel lands where the renderer draws it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "synth/generator.h"
 
@@ -45,6 +47,46 @@ TEST(SynthRender, PixelLandmarkReprojectsOntoThePixelInBothCameras) {
   EXPECT_GT(checked, 50);
   EXPECT_GT(cross, 30);
   EXPECT_GE(cross_ok, cross * 9 / 10);  // a few may be occluded by box edges in cam1
+}
+
+// The truth checker of lmsckf_track ray-casts with landmarkAt (double
+// unproject, every object); the renderer casts the precomputed float
+// bearings against the frustum-culled objects. They must see the same
+// surface, or "outliers" would be renderer/truth disagreements.
+TEST(SynthRender, RendererRaysAndLandmarkAtHitTheSameSurface) {
+  const SyntheticWorld world(shortConfig());
+  const StereoCalibration& cal = world.calibration();
+  const Scene& scene = world.scene();
+  long checked = 0, other_surface = 0;
+  double max_dt = 0.0;
+  for (int cam = 0; cam < 2; ++cam) {
+    const CameraModel& m = cam == 0 ? cal.cam0.model : cal.cam1.model;
+    const CameraRays rays = CameraRays::build(m, 2.0);
+    for (const size_t k : {size_t(3), size_t(12)}) {
+      const Eigen::Isometry3d T = world.T_W_C(cam, world.toSeconds(world.frameStamps()[k]));
+      const std::vector<int> visible =
+          scene.objectsInFrustum(T.linear(), T.translation(), rays.x_lo, rays.x_hi, rays.y_lo, rays.y_hi);
+      for (int v = 0; v < rays.height; v += 3) {
+        for (int u = 0; u < rays.width; u += 3) {
+          const size_t i = size_t(v) * size_t(rays.width) + size_t(u);
+          SceneHit r, t;
+          ASSERT_TRUE(scene.intersect(T.translation(), T.linear() * rays.bearing_C[i].cast<double>(), r, &visible));
+          ASSERT_TRUE(
+              scene.intersect(T.translation(), T.linear() * m.unproject(Eigen::Vector2d(u, v)).normalized(), t));
+          ++checked;
+          if (r.material != t.material)
+            ++other_surface;
+          else
+            max_dt = std::max(max_dt, std::abs(r.t - t.t));
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 100000);
+  // Only rays grazing a silhouette within float precision may differ
+  // (measured: 1 of 4.7 million pixels on the demo clip).
+  EXPECT_LE(other_surface, checked / 100000 + 1);
+  EXPECT_LT(max_dt, 1e-4);  // metres
 }
 
 TEST(SynthRender, MarkerIsDrawnWhereTheCalibrationProjectsIt) {
