@@ -80,7 +80,7 @@ Eigen::Vector4d zeroQ3AndNormalize(const Eigen::Vector4d& q, Eigen::Matrix4d* ja
     if (jacobian) jacobian->setZero();
     return Eigen::Vector4d(0, 0, 0, 1);
   }
-  const Eigen::Vector4d u = p / n;
+  Eigen::Vector4d u = p / n;
   if (jacobian) *jacobian = (Eigen::Matrix4d::Identity() - u * u.transpose()) * S / n;
   return u;
 }

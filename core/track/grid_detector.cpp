@@ -23,15 +23,18 @@ class DistanceGrid {
     const int bc = bucketCol(p), br = bucketRow(p);
     for (int r = std::max(0, br - 1); r <= std::min(rows_ - 1, br + 1); ++r)
       for (int c = std::max(0, bc - 1); c <= std::min(cols_ - 1, bc + 1); ++c)
-        for (const cv::Point2f& q : buckets_[size_t(r * cols_ + c)]) {
+        for (const cv::Point2f& q : buckets_[index(r, c)]) {
           const double dx = p.x - q.x, dy = p.y - q.y;
           if (dx * dx + dy * dy < d2_) return false;
         }
     return true;
   }
-  void add(const cv::Point2f& p) { buckets_[size_t(bucketRow(p) * cols_ + bucketCol(p))].push_back(p); }
+  void add(const cv::Point2f& p) { buckets_[index(bucketRow(p), bucketCol(p))].push_back(p); }
 
  private:
+  size_t index(int r, int c) const {
+    return static_cast<size_t>(r) * static_cast<size_t>(cols_) + static_cast<size_t>(c);
+  }
   int bucketCol(const cv::Point2f& p) const { return std::min(cols_ - 1, std::max(0, int(p.x / side_))); }
   int bucketRow(const cv::Point2f& p) const { return std::min(rows_ - 1, std::max(0, int(p.y / side_))); }
   double d2_, side_;
