@@ -56,6 +56,10 @@ class ImuBiasReaders {
 
   /// Every reader this object made has a matched writer.
   bool matched() const { return imu_.matched() > 0 && (!bias_ || bias_->matched() > 0); }
+  /// Samples received so far (status details imu_in / bias_in: a benchmark
+  /// compares them with what the replay and the bias corrector published).
+  uint64_t imuReceived() const { return imu_.received(); }
+  uint64_t biasReceived() const { return bias_ ? bias_->received() : 0; }
   /// "/imu0-topic [+ bias-topic]" for start-up logs.
   std::string describe() const { return imu_topic_ + (bias_ ? " + " + bias_topic_ : std::string(" (no bias)")); }
 

@@ -4,13 +4,17 @@
 // which lmsckf_run (core/pipeline) feeds the cores:
 //   every IMU sample with t <= t_frame, then the frame (with the latest bias
 //   estimate stamped <= t_frame), then later IMU samples.
-// A frame is released once an IMU sample newer than it has arrived (so all
-// samples up to it are known: IMU is one ordered stream) and, when a bias
-// corrector runs, once its estimate for the last such sample has arrived;
-// or, after `max_wait`, regardless (end of stream, a dead producer). In
-// lossless replay the replay publishes one IMU sample past each frame before
-// waiting, so the release never depends on the timeout and the result equals
-// the offline pipeline's. Not thread-safe: the owner serializes access.
+// A frame is released once an IMU sample stamped at or after it has arrived
+// (so all samples up to it are known: IMU is one ordered stream, and nothing
+// newer than the frame is fed before it, so waiting for the next sample would
+// add up to one IMU period, 5 ms at 200 Hz, of latency for nothing; EuRoC and
+// lmsckf_synth stamp every camera frame with an IMU stamp, so the sample at
+// the frame's stamp releases it) and, when a bias corrector runs, once its
+// estimate for the last such sample has arrived; or, after `max_wait`,
+// regardless (end of stream, a dead producer). In lossless replay the replay
+// publishes one IMU sample past each frame before waiting, so the release
+// never depends on the timeout and the result equals the offline pipeline's.
+// Not thread-safe: the owner serializes access.
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -28,6 +32,10 @@ class OrderedInputs {
   using Clock = std::chrono::steady_clock;
   struct Options {
     bool wait_for_bias = false;
+    /// The earlier rule: hold a frame until a sample *after* its stamp has
+    /// arrived (same order, up to one IMU period later; kept for latency
+    /// comparisons: components' --wait-next-imu).
+    bool wait_for_next_imu = false;
     std::chrono::milliseconds max_wait{200};
     size_t max_frames = 8;  ///< older frames are dropped beyond this
     size_t max_imu = 2000;  ///< 10 s at 200 Hz; beyond, IMU is released without frames
@@ -121,9 +129,10 @@ class OrderedInputs {
     return true;
   }
   bool frameReady(int64_t t_ns) const {
-    // Every IMU sample <= t_ns has been popped (checked by the caller); one
-    // newer than the frame must have arrived.
-    if (!have_imu_ || last_imu_t_ns_ <= t_ns) return false;
+    // Every IMU sample <= t_ns that has arrived has been popped (checked by
+    // the caller); one at or after the frame's stamp proves none is missing.
+    if (!have_imu_ || last_imu_t_ns_ < t_ns) return false;
+    if (options_.wait_for_next_imu && last_imu_t_ns_ == t_ns) return false;
     if (!options_.wait_for_bias) return true;
     if (!have_fed_imu_) return true;  // no IMU before the frame: nothing to wait for
     return !bias_.empty() && bias_.back().t_ns >= last_fed_imu_t_ns_;

@@ -8,7 +8,9 @@
 //   bias:   /lmsckf/gyro_bias when pipeline.bias_correction (--no-bias: ignore)
 //   out:    /lmsckf/features
 // Extra flags: --calib DIR (EuRoC sensor.yaml files; default: embedded EuRoC),
-//              --max-wait-ms N (release a frame without its IMU successor).
+//              --max-wait-ms N (release a frame without the IMU sample at its
+//              stamp after N ms), --no-bias, --wait-next-imu (the earlier,
+//              slower release rule: wait for a sample past the frame).
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
@@ -35,6 +37,7 @@ int run(int argc, char** argv) {
   const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
   const int max_wait_ms = std::stoi(ldds::takeOption(opt.extra, "--max-wait-ms", "200"));
   const bool no_bias = ldds::takeFlag(opt.extra, "--no-bias");
+  const bool wait_next_imu = ldds::takeFlag(opt.extra, "--wait-next-imu");
   ldds::rejectUnknown(opt.extra);
   // The combined parameter file of lmsckf_run (launch_cfg/params/pipeline.yaml):
   // this component reads and validates its own section only.
@@ -56,6 +59,7 @@ int run(int argc, char** argv) {
   Inputs::Options io;
   io.wait_for_bias = use_bias;
   io.max_wait = std::chrono::milliseconds(max_wait_ms);
+  io.wait_for_next_imu = wait_next_imu;
   std::mutex m;
   std::condition_variable cv;
   Inputs inputs(io);
@@ -129,6 +133,8 @@ int run(int argc, char** argv) {
       } catch (const lmsckf::InputError& e) {
         std::cerr << "feature_tracker: frame " << ev.t_ns << " rejected: " << e.what() << "\n";
       }
+      status.setDetail("imu_in", std::to_string(imu_bias.imuReceived()));
+      if (use_bias) status.setDetail("bias_in", std::to_string(imu_bias.biasReceived()));
       std::lock_guard<std::mutex> lock(m);
       status.setDetail("order_drops", std::to_string(inputs.drops() + pairer.drops()));
       status.setDetail("bad_input", std::to_string(bad_input));
@@ -141,6 +147,9 @@ int run(int argc, char** argv) {
   }
   cv.notify_all();
   worker.join();
+  // Final totals for the last (alive=false) status.
+  status.setDetail("imu_in", std::to_string(imu_bias.imuReceived()));
+  if (use_bias) status.setDetail("bias_in", std::to_string(imu_bias.biasReceived()));
   status.stop();
   return 0;
 }

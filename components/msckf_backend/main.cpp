@@ -7,7 +7,8 @@
 //        transient-local so late planners get the latest pose),
 //        /lmsckf/odometry_imu (IMU rate, with --imu-rate),
 //        /lmsckf/frame_ack (one per processed frame: lossless replay pacing)
-// Extra flags: --calib DIR, --max-wait-ms N, --no-bias, --imu-rate.
+// Extra flags: --calib DIR, --max-wait-ms N, --no-bias, --imu-rate,
+//              --wait-next-imu (see feature_tracker).
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
@@ -30,6 +31,7 @@ int run(int argc, char** argv) {
   const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
   const int max_wait_ms = std::stoi(ldds::takeOption(opt.extra, "--max-wait-ms", "200"));
   const bool no_bias = ldds::takeFlag(opt.extra, "--no-bias");
+  const bool wait_next_imu = ldds::takeFlag(opt.extra, "--wait-next-imu");
   const bool imu_rate = ldds::takeFlag(opt.extra, "--imu-rate");
   ldds::rejectUnknown(opt.extra);
   // The combined parameter file of lmsckf_run (launch_cfg/params/pipeline.yaml):
@@ -58,6 +60,7 @@ int run(int argc, char** argv) {
   Inputs::Options io;
   io.wait_for_bias = use_bias;
   io.max_wait = std::chrono::milliseconds(max_wait_ms);
+  io.wait_for_next_imu = wait_next_imu;
   std::mutex m;
   std::condition_variable cv;
   Inputs inputs(io);
@@ -136,6 +139,8 @@ int run(int argc, char** argv) {
       status.setDetail("resets", std::to_string(st.resets));
       status.setDetail("mean_frame_ms", std::to_string(st.mean_frame_ms));
       status.setDetail("released_by_timeout", std::to_string(forced));
+      status.setDetail("imu_in", std::to_string(imu_bias.imuReceived()));
+      if (use_bias) status.setDetail("bias_in", std::to_string(imu_bias.biasReceived()));
       std::lock_guard<std::mutex> lock(m);
       status.setDetail("order_drops", std::to_string(inputs.drops()));
       status.setDetail("bad_input", std::to_string(bad_input));
@@ -148,6 +153,9 @@ int run(int argc, char** argv) {
   }
   cv.notify_all();
   worker.join();
+  // Final totals for the last (alive=false) status.
+  status.setDetail("imu_in", std::to_string(imu_bias.imuReceived()));
+  if (use_bias) status.setDetail("bias_in", std::to_string(imu_bias.biasReceived()));
   // Late planners and the listener must get everything that was published.
   out_odom.waitForAcknowledgments(std::chrono::milliseconds(500));
   status.stop();
