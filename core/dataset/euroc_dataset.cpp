@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "common/error.h"
 #include "dataset/csv_line.h"
@@ -155,7 +156,7 @@ EurocPlayer::EurocPlayer(const EurocDataset& dataset, Options options)
   }
 }
 
-bool EurocPlayer::next(Event& out) {
+void EurocPlayer::readImuAhead() {
   // Keep one IMU sample of look-ahead so events merge in timestamp order.
   while (!pending_imu_ && !imu_done_) {
     ImuSample s;
@@ -170,22 +171,58 @@ bool EurocPlayer::next(Event& out) {
     }
     pending_imu_ = s;
   }
+}
+
+void EurocPlayer::loadImages(const StereoEntry& p, StereoImages& out) const {
+  const auto& m = dataset_->calibration().cam0.model;
+  out.cam0 = loadMonoImage(p.cam0.path, m.width(), m.height());
+  if (p.cam1 && p.cam1->exists) out.cam1 = loadMonoImage(p.cam1->path, m.width(), m.height());
+}
+
+void EurocPlayer::prefetchNextFrame() {
+  if (!options_.load_images || next_pair_ >= pairs_.size() || prefetched_pair_ == next_pair_) return;
+  try {
+    readImuAhead();
+  } catch (const InputError&) {
+    deferred_error_ = std::current_exception();  // the caller's next() gets it, at the same point as before
+    return;
+  }
+  if (pending_imu_ && pending_imu_->t_ns <= pairs_[next_pair_].t_ns) return;  // not the next event yet
+  StereoImages images;
+  try {
+    loadImages(pairs_[next_pair_], images);
+  } catch (const InputError&) {
+    return;  // thrown again, in order, by the next() that returns this frame
+  }
+  prefetched_ = std::move(images);
+  prefetched_pair_ = next_pair_;
+}
+
+bool EurocPlayer::next(Event& out) {
+  if (deferred_error_) std::rethrow_exception(std::exchange(deferred_error_, nullptr));
+  readImuAhead();
   const bool have_frame = next_pair_ < pairs_.size();
   if (!pending_imu_ && !have_frame) return false;
   if (pending_imu_ && (!have_frame || pending_imu_->t_ns <= pairs_[next_pair_].t_ns)) {
     out.kind = Event::Kind::kImu;
     out.imu = *pending_imu_;
     pending_imu_.reset();
+    prefetchNextFrame();
     return true;
   }
-  const StereoEntry& p = pairs_[next_pair_++];
+  const size_t k = next_pair_++;
+  const StereoEntry& p = pairs_[k];
   out.kind = Event::Kind::kStereo;
   out.stereo = StereoImages{};
   out.stereo.t_ns = p.t_ns;
   if (options_.load_images) {
-    const auto& m = dataset_->calibration().cam0.model;
-    out.stereo.cam0 = loadMonoImage(p.cam0.path, m.width(), m.height());
-    if (p.cam1 && p.cam1->exists) out.stereo.cam1 = loadMonoImage(p.cam1->path, m.width(), m.height());
+    if (prefetched_pair_ == k) {
+      out.stereo.cam0 = std::move(prefetched_.cam0);
+      out.stereo.cam1 = std::move(prefetched_.cam1);
+      prefetched_pair_.reset();
+    } else {
+      loadImages(p, out.stereo);
+    }
   }
   return true;
 }

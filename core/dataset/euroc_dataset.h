@@ -13,6 +13,7 @@
 // unsynchronized stereo rows (paired within a tolerance, unpaired left rows
 // come out with an empty right image).
 #include <cstdint>
+#include <exception>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -89,6 +90,11 @@ class EurocDataset {
 
 /// Replays a dataset in timestamp order: IMU samples and stereo frames
 /// interleaved (an IMU sample with the same stamp as a frame comes first).
+/// The images of a frame are decoded one event early, by the next() that
+/// returns the IMU sample just before it: a real-time replay then decodes
+/// while it still waits for that sample's time, and publishes the frame on
+/// time instead of one PNG decode late. Events are unchanged; an image that
+/// cannot be read throws from the next() that would return its frame.
 class EurocPlayer {
  public:
   struct Event {
@@ -116,6 +122,14 @@ class EurocPlayer {
   ImuCsvReader imu_;
   std::optional<ImuSample> pending_imu_;
   bool imu_done_ = false;
+  /// Images of pairs_[prefetched_pair_], decoded ahead (see the class comment).
+  std::optional<size_t> prefetched_pair_;
+  StereoImages prefetched_;
+  std::exception_ptr deferred_error_;  ///< a bad IMU line met while looking ahead
+
+  void readImuAhead();
+  void prefetchNextFrame();
+  void loadImages(const StereoEntry& p, StereoImages& out) const;
 };
 
 }  // namespace lmsckf

@@ -91,6 +91,39 @@ TEST_F(BadInput, MissingImageIsReportedAndLoadingItNamesTheFile) {
   EXPECT_EQ(player.framesTotal(), 5u);
 }
 
+TEST_F(BadInput, PlayerReportsAnUnreadableFrameAtItsTurnAndLosesNoImu) {
+  // The player decodes a frame one event early (for real-time replay); an
+  // error must still come from the next() of that frame, after every IMU
+  // sample up to it, and the stream must go on after it.
+  std::ofstream(path("cam0/data/1403715273312143104.png")) << "not a png at all";  // frame 2 of 6
+  const EurocDataset d = EurocDataset::open(dir_.string());
+  EurocPlayer player(d);
+  EurocPlayer::Event e;
+  int imu = 0, frames = 0, errors = 0;
+  int64_t last_imu_t = INT64_MIN;
+  for (;;) {
+    try {
+      if (!player.next(e)) break;
+    } catch (const InputError& err) {
+      ++errors;
+      EXPECT_NE(std::string(err.what()).find("1403715273312143104.png"), std::string::npos) << err.what();
+      EXPECT_EQ(last_imu_t, 1403715273312143104LL);  // the sample with the frame's stamp came first
+      continue;
+    }
+    if (e.kind == EurocPlayer::Event::Kind::kImu) {
+      ++imu;
+      last_imu_t = e.imu.t_ns;
+    } else {
+      ++frames;
+      EXPECT_EQ(e.stereo.t_ns, last_imu_t);
+      EXPECT_EQ(e.stereo.cam0.cols, 752);
+    }
+  }
+  EXPECT_EQ(errors, 1);
+  EXPECT_EQ(frames, 5);
+  EXPECT_EQ(imu, 600);
+}
+
 TEST_F(BadInput, CorruptAndWrongSizeImages) {
   std::ofstream(path("cam0/data/1403715273262142976.png")) << "not a png at all";
   expectError([&] { loadMonoImage(path("cam0/data/1403715273262142976.png"), 752, 480); },
