@@ -3,9 +3,12 @@
 // (SIGINT, then SIGKILL after a grace period) on Ctrl-C, when a component
 // dies, or when an `ends_graph` component (the replay) finishes; a component
 // with `restart: on-failure|always` is restarted instead (up to max_restarts).
+// --drain-s S: when the `ends_graph` component finishes, give the others S
+// seconds to process what is still in flight (the last frames) before they
+// are stopped (default 0: stop at once).
 //
 //   lmsckf_launch FILE.yaml [--only a,b] [--host NAME] [--set key=value]...
-//                 [--domain N] [--grace-s S] [--dry-run]
+//                 [--domain N] [--grace-s S] [--drain-s S] [--dry-run]
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -150,6 +153,7 @@ int run(int argc, char** argv) {
   std::map<std::string, std::string> sets;
   int domain = -1;
   double grace_s = 5.0;
+  double drain_s = 0.0;
   bool dry = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -170,11 +174,14 @@ int run(int argc, char** argv) {
       domain = std::stoi(value());
     } else if (a == "--grace-s") {
       grace_s = std::stod(value());
+    } else if (a == "--drain-s") {
+      drain_s = std::stod(value());
+      if (!(drain_s >= 0.0)) throw lmsckf::InputError("--drain-s", "must be >= 0");
     } else if (a == "--dry-run") {
       dry = true;
     } else if (a == "-h" || a == "--help") {
       std::cout << "usage: lmsckf_launch FILE.yaml [--only a,b] [--host NAME] [--set key=value]... [--domain N] "
-                   "[--grace-s S] [--dry-run]\n";
+                   "[--grace-s S] [--drain-s S] [--dry-run]\n";
       return 0;
     } else if (file.empty() && a.rfind("--", 0) != 0) {
       file = a;
@@ -227,6 +234,7 @@ int run(int argc, char** argv) {
   for (auto& p : procs) start(p, g, bin_dir);
 
   int exit_code = 0;
+  bool graph_ended = false;
   for (;;) {
     int sig = 0;
     sigwait(&set, &sig);
@@ -253,7 +261,10 @@ int run(int argc, char** argv) {
                           std::to_string(p.spec->max_restarts));
         start(p, g, bin_dir);
       } else if (clean && p.spec->ends_graph) {
-        say("launch", p.spec->name + " finished: stopping the graph");
+        char drain[64] = "";
+        if (drain_s > 0.0) std::snprintf(drain, sizeof drain, " after a %.1f s drain", drain_s);
+        say("launch", p.spec->name + " finished: stopping the graph" + drain);
+        graph_ended = true;
         stop = true;
       } else {
         say("launch", p.spec->name + " " + how + ": stopping the graph");
@@ -262,6 +273,16 @@ int run(int argc, char** argv) {
       }
     }
     if (stop) break;
+  }
+  if (graph_ended && drain_s > 0.0) {
+    // The drain period: a signal ends it early (SIGCHLD is left for stopAll).
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(drain_s);
+    for (auto now = std::chrono::steady_clock::now(); now < end; now = std::chrono::steady_clock::now()) {
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - now).count();
+      const timespec ts{static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
+      const int sig = sigtimedwait(&set, nullptr, &ts);
+      if (sig == SIGINT || sig == SIGTERM) break;
+    }
   }
   stopAll(procs, grace_s);
   return exit_code;

@@ -1,7 +1,7 @@
 // lmsckf_odom_listener: the example planner-side subscriber.
 //
 //   lmsckf_odom_listener [--topic /lmsckf/odometry]... [--tum FILE] [--count N]
-//                        [--idle-exit S] [--quiet] [common DDS flags]
+//                        [--idle-exit S] [--quiet] [--stages] [common DDS flags]
 //
 // Subscribes nav_msgs/Odometry (reliable, transient-local: joining late still
 // gives the latest poses), writes TUM lines "t[s] x y z qx qy qz qw", prints
@@ -10,7 +10,10 @@
 // the replay's status: clock_t0_ns, clock_wall0_ns, speed; so it is valid
 // for realtime and <k>x replays on the same host). Exits after --count
 // poses, after --idle-exit seconds without a pose (once one arrived), or on
-// Ctrl-C, with a summary (poses, rate, latency p50/p90/p99/max).
+// Ctrl-C, with a summary (poses, rate, latency p50/p90/p95/p99/max).
+// --stages also subscribes to /cam0/image_raw, /cam0/image_enhanced and
+// /lmsckf/features and reports the same latency at each of them (cumulative:
+// where along the graph the time goes; costs one more image reader each).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -48,6 +51,7 @@ int run(int argc, char** argv) {
   const long count = std::stol(ldds::takeOption(opt.extra, "--count", "0"));
   const double idle_exit_s = std::atof(ldds::takeOption(opt.extra, "--idle-exit", "0").c_str());
   const bool quiet = ldds::takeFlag(opt.extra, "--quiet");
+  const bool stages = ldds::takeFlag(opt.extra, "--stages");
   ldds::rejectUnknown(opt.extra);
 
   std::ofstream tum;
@@ -79,6 +83,34 @@ int run(int argc, char** argv) {
         }
         have_clock = speed > 0.0 && wall0 != 0;
       });
+  // Latency of a stamp received now, against the replay's schedule.
+  auto latencyMs = [&](int64_t stamp_ns, int64_t rx_ns) {
+    const double sched_ns = static_cast<double>(wall0) + static_cast<double>(stamp_ns - clock_t0) / speed;
+    return (static_cast<double>(rx_ns) - sched_ns) * 1e-6;
+  };
+  // --stages: cumulative latency at intermediate topics.
+  std::vector<std::pair<std::string, std::vector<double>>> stage_ms;
+  std::vector<std::unique_ptr<ldds::Reader<sensor_msgs::msg::Image>>> stage_images;
+  std::unique_ptr<ldds::Reader<lmsckf_msgs::msg::TrackedFeatures>> stage_features;
+  if (stages) {
+    stage_ms = {{ldds::topic::kCam0Raw, {}}, {ldds::topic::kCam0Enhanced, {}}, {ldds::topic::kFeatures, {}}};
+    auto record = [&](size_t i, const builtin_interfaces::msg::Time& stamp) {
+      const int64_t rx_ns = ldds::wallNowNs();
+      std::lock_guard<std::mutex> lock(m);
+      if (have_clock) stage_ms[i].second.push_back(latencyMs(ldds::fromTimeMsg(stamp), rx_ns));
+    };
+    for (size_t i = 0; i < 2; ++i)
+      stage_images.push_back(std::make_unique<ldds::Reader<sensor_msgs::msg::Image>>(
+          participant, opt.topic(stage_ms[i].first), opt.sensorQos(4),
+          [record, i](const sensor_msgs::msg::Image& msg, const ldds::fdds::SampleInfo&) {
+            record(i, msg.header().stamp());
+          }));
+    stage_features = std::make_unique<ldds::Reader<lmsckf_msgs::msg::TrackedFeatures>>(
+        participant, opt.topic(ldds::topic::kFeatures), opt.sensorQos(20),
+        [record](const lmsckf_msgs::msg::TrackedFeatures& msg, const ldds::fdds::SampleInfo&) {
+          record(2, msg.header().stamp());
+        });
+  }
   std::vector<std::unique_ptr<ldds::Reader<nav_msgs::msg::Odometry>>> readers;
   for (const auto& t : topics) {
     const std::string dds_topic = opt.topic(t);
@@ -97,10 +129,7 @@ int run(int argc, char** argv) {
           ++poses;
           ++window_poses;
           last_rx = std::chrono::steady_clock::now();
-          if (have_clock) {
-            const double sched_ns = static_cast<double>(wall0) + static_cast<double>(o.t_ns - clock_t0) / speed;
-            latency_ms.push_back((static_cast<double>(rx_ns) - sched_ns) * 1e-6);
-          }
+          if (have_clock) latency_ms.push_back(latencyMs(o.t_ns, rx_ns));
           if (tum) {
             const auto& q = o.q_W_B_hamilton;
             tum << lmsckf::toSeconds(o.t_ns) << ' ' << o.p_W_B.x() << ' ' << o.p_W_B.y() << ' ' << o.p_W_B.z() << ' '
@@ -150,14 +179,22 @@ int run(int argc, char** argv) {
   if (!stop) ldds::requestShutdown();
   sig.join();
   readers.clear();
+  stage_images.clear();
+  stage_features.reset();
   std::lock_guard<std::mutex> lock(m);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   std::printf("odom_listener summary: %llu poses in %.2f s", static_cast<unsigned long long>(poses), secs);
   if (!latency_ms.empty())
-    std::printf(", latency (image scheduled -> odometry received) p50 %.2f ms p90 %.2f ms p99 %.2f ms max %.2f ms",
-                percentile(latency_ms, 0.5), percentile(latency_ms, 0.9), percentile(latency_ms, 0.99),
-                percentile(latency_ms, 1.0));
+    std::printf(
+        ", latency (image scheduled -> odometry received) p50 %.2f ms p90 %.2f ms p95 %.2f ms p99 %.2f ms max %.2f ms",
+        percentile(latency_ms, 0.5), percentile(latency_ms, 0.9), percentile(latency_ms, 0.95),
+        percentile(latency_ms, 0.99), percentile(latency_ms, 1.0));
   std::printf("\n");
+  for (const auto& [topic, v] : stage_ms)
+    if (!v.empty())
+      std::printf("odom_listener stage %s: %zu samples, latency p50 %.2f ms p90 %.2f ms p99 %.2f ms max %.2f ms\n",
+                  topic.c_str(), v.size(), percentile(v, 0.5), percentile(v, 0.9), percentile(v, 0.99),
+                  percentile(v, 1.0));
   return 0;
 }
 

@@ -1,6 +1,10 @@
 // lmsckf_status: live table of the graph's health (lmsckf_msgs/ComponentStatus
 // on /lmsckf/status), redrawn every second.
-//   lmsckf_status [--domain N] [--transport ...] [--once]   (--once: print after 3 s and exit)
+//   lmsckf_status [--domain N] [--transport ...] [--once | --final]
+//   --once:  print after 3 s and exit
+//   --final: print nothing until SIGINT/SIGTERM, then the table once (the last
+//            status of every component, including the alive=false one each
+//            sends when it stops, with its totals: tools/bench_graph.sh)
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -25,7 +29,9 @@ int run(int argc, char** argv) {
   ldds::blockShutdownSignals();
   ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "status");
   const bool once = ldds::takeFlag(opt.extra, "--once");
+  const bool final_only = ldds::takeFlag(opt.extra, "--final");
   ldds::rejectUnknown(opt.extra);
+  if (once && final_only) throw lmsckf::InputError("--final", "cannot be combined with --once");
   ldds::Participant participant(opt.dds);
   std::mutex m;
   std::map<std::string, Row> rows;
@@ -44,7 +50,7 @@ int run(int argc, char** argv) {
   });
   auto print = [&] {
     std::lock_guard<std::mutex> lock(m);
-    if (!once) std::printf("\033[2J\033[H");
+    if (!once && !final_only) std::printf("\033[2J\033[H");
     std::printf("%-22s %-6s %-14s %9s %9s %10s %10s %7s  %s\n", "component", "alive", "state", "in [Hz]", "out [Hz]",
                 "in total", "out total", "drops", "age / details");
     const auto now = std::chrono::steady_clock::now();
@@ -64,6 +70,9 @@ int run(int argc, char** argv) {
   std::unique_lock<std::mutex> lock(wm);
   if (once) {
     cv.wait_for(lock, std::chrono::seconds(3), [&] { return stop.load(); });
+    print();
+  } else if (final_only) {
+    cv.wait(lock, [&] { return stop.load(); });
     print();
   } else {
     while (!stop) {
