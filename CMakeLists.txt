@@ -32,7 +32,7 @@ target_compile_options(lmsckf_warnings INTERFACE -Wall -Wextra -Wpedantic
 
 # ---- Dependencies (all from Debian's archive: tools/install_deps.sh) -------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d video calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d video calib3d videoio)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 include(cmake/lmsckf_rosbag.cmake)  # ROS 1 bags (core/dataset_bag): lmsckf::rosbag

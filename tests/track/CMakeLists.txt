@@ -3,3 +3,7 @@ lmsckf_gtest(NAME test_track
           test_stereo_tracker_synthetic.cpp test_stereo_tracker_real.cpp
           test_patch_ncc.cpp
   DEPS lmsckf_track lmsckf_dataset)
+if(TARGET lmsckf_track_tool)
+  lmsckf_gtest(NAME test_track_tool SOURCES test_track_tool.cpp DEPS lmsckf_common opencv_imgcodecs opencv_videoio)
+  add_dependencies(test_track_tool lmsckf_track_tool)
+endif()

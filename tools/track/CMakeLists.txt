@@ -1,7 +1,7 @@
 # The core library owns the target name lmsckf_track, so the tool's target is
 # lmsckf_track_tool; the binary is still build/bin/lmsckf_track.
 set(_srcs main.cpp track_drawing.cpp)
-set(_deps lmsckf_track lmsckf_dataset opencv_imgcodecs opencv_imgproc)
+set(_deps lmsckf_track lmsckf_dataset opencv_imgcodecs opencv_imgproc opencv_videoio)
 set(_defs "")
 # Other stages are linked only when they are part of the build and their API exists.
 if(TARGET lmsckf_enhance AND EXISTS ${PROJECT_SOURCE_DIR}/core/enhance/stereo_enhancer.h)

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
 
@@ -28,19 +29,19 @@ namespace {
 
 void usage() {
   std::cerr << "usage: lmsckf_track --dataset DIR [--config tracker.yaml] [--enhance CONFIG] --out stats.csv\n"
-               "                    [--frames DIR] [--frames-every N] [--max-frames N]\n"
+               "                    [--video out.mp4|--frames DIR] [--frames-every N] [--max-frames N]\n"
                "  --dataset DIR      EuRoC-layout folder (DIR or DIR/mav0)\n"
                "  --config FILE      tracker parameters (launch_cfg/params/tracker.yaml); defaults otherwise\n"
                "  --enhance FILE     run the stereo enhancer with this config before tracking\n"
                "  --out FILE         per-frame statistics (CSV)\n"
+               "  --video FILE       write a video with the tracks drawn (MPEG-4 part 2 in .mp4/.avi, 20 fps)\n"
                "  --frames DIR       write PNGs with the tracks drawn (every --frames-every frame, default 1)\n"
                "  --max-frames N     stop after N stereo frames\n"
                "  --no-imu           ignore the IMU (tracking without the gyro prior)\n"
                "  --synth-truth FILE the SynthConfig YAML that made a lmsckf_synth DATASET: check every track\n"
                "                     against the true geometry (reprojection > --truth-px, default 2)\n"
                "  --truth-out FILE   per-frame truth statistics (CSV)\n"
-               "  --truth-obs FILE   every checked observation with its reprojection errors (CSV)\n"
-               "(--video is not supported: this OpenCV build is used without videoio; use --frames)\n";
+               "  --truth-obs FILE   every checked observation with its reprojection errors (CSV)\n";
 }
 
 double median(std::vector<double> v) {
@@ -53,7 +54,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dataset, config_file, enhance_file, out_file, frames_dir, truth_file, truth_out, truth_obs;
+  std::string dataset, config_file, enhance_file, out_file, frames_dir, video_file, truth_file, truth_out, truth_obs;
   double truth_px = 2.0;
   long max_frames = -1, frames_every = 1;
   bool use_imu = true;
@@ -90,10 +91,9 @@ int main(int argc, char** argv) {
       truth_obs = value();
     else if (a == "--truth-px")
       truth_px = std::stod(value());
-    else if (a == "--video") {
-      std::cerr << "lmsckf_track: --video is not supported in this build (no OpenCV videoio); use --frames DIR\n";
-      return 2;
-    } else if (a == "-h" || a == "--help") {
+    else if (a == "--video")
+      video_file = value();
+    else if (a == "-h" || a == "--help") {
       usage();
       return 0;
     } else {
@@ -152,6 +152,7 @@ int main(int argc, char** argv) {
     }
 #endif
     if (!frames_dir.empty()) std::filesystem::create_directories(frames_dir);
+    cv::VideoWriter video;  // opened at the first frame, when the drawing's size is known
     std::ofstream out(out_file);
     if (!out) throw lmsckf::InputError(out_file, "cannot open for writing");
     out << lmsckf::track::TrackerStats::csvHeader() << "\n";
@@ -201,14 +202,23 @@ int main(int argc, char** argv) {
       }
 #endif
       mono += !s.has_cam1;
-      if (!frames_dir.empty() && frames % frames_every == 0) {
+      if ((!frames_dir.empty() || !video_file.empty()) && frames % frames_every == 0) {
         char cap[200];
         std::snprintf(cap, sizeof cap, "t=%.3f s  features %d  stereo %d  new %d  %s%.2f ms",
                       lmsckf::toSeconds(st.t_ns), s.features_out, s.features_out_stereo, s.new_features,
                       s.prior_used ? "" : "NO PRIOR  ", s.time_ms);
-        char name[64];
-        std::snprintf(name, sizeof name, "/%06ld.png", frames);
-        cv::imwrite(frames_dir + name, drawer.draw(st, ff, cap));
+        const cv::Mat drawing = drawer.draw(st, ff, cap);
+        if (!frames_dir.empty()) {
+          char name[64];
+          std::snprintf(name, sizeof name, "/%06ld.png", frames);
+          if (!cv::imwrite(frames_dir + name, drawing)) throw lmsckf::InputError(frames_dir + name, "cannot write");
+        }
+        if (!video_file.empty()) {
+          if (!video.isOpened() && !video.open(video_file, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
+                                               20.0 / double(frames_every), drawing.size(), drawing.channels() == 3))
+            throw lmsckf::InputError(video_file, "cannot open a video writer (OpenCV/FFmpeg: MPEG-4 in .mp4 or .avi)");
+          video.write(drawing);
+        }
       }
       ++frames;
       if (max_frames > 0 && frames >= max_frames) break;
@@ -217,6 +227,7 @@ int main(int argc, char** argv) {
               << median(n_stereo) << ", stereo epipolar error " << median(epi) << " px, gyro-prediction error "
               << median(pred) << " px, time " << median(t_ms) << " ms; frames without prior " << no_prior
               << ", without cam1 " << mono << "\nstats: " << out_file << "\n";
+    if (video.isOpened()) std::cout << "video: " << video_file << "\n";
 #ifdef LMSCKF_TRACK_WITH_SYNTH
     if (truth)
       std::cout << "truth: " << t_obs << " tracked cam0 observations, " << t_bad0 << " off by > " << truth_px << " px ("
