@@ -20,10 +20,10 @@ struct TrackerConfig {
   int detect_border_px = 10;      ///< no detection this close to the image border
   /// Candidates that found no stereo match block their spot for this many
   /// frames (0 = off): saves re-detecting and re-matching them every frame.
-  /// 10 (was 3): with the stereo ZNCC test more candidates fail, and their
+  /// 5 (was 3): with the stereo ZNCC test more candidates fail, and their
   /// full-pyramid stereo KLT is the tracker's largest cost on low-texture
-  /// EuRoC V1_01 (-1.1 ms/frame for 2 % fewer features).
-  int detect_block_frames = 10;
+  /// EuRoC V1_01 (about -0.5 ms/frame).
+  int detect_block_frames = 5;
 
   // --- KLT (cv::calcOpticalFlowPyrLK on precomputed pyramids) -------------
   int klt_window_px = 15;  ///< square patch side (odd)

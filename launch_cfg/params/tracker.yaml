@@ -10,7 +10,7 @@ max_features: 200
 fast_threshold: 10
 min_distance_px: 12.0
 detect_border_px: 10
-detect_block_frames: 10     # candidates without a stereo match block their spot this many frames
+detect_block_frames: 5      # candidates without a stereo match block their spot this many frames
 
 # Pyramidal KLT (pyramids built once per image, reused by every KLT call)
 klt_window_px: 15
