@@ -302,7 +302,7 @@ if [ -n "$plot" ]; then
       plots_cpu+="'$work/plot_$n.dat' using 1:2 with lines lw 2 title '$n', "
     done
     gnuplot <<EOF
-set terminal pngcairo size 1000,700 font ",10"
+set terminal pngcairo size 1000,700 font ",10" noenhanced
 set output '$plot'
 set multiplot layout 2,1 title "lmsckf graph, real-time replay of $(basename "$dataset") ($ncpu shared cores)"
 set grid
