@@ -218,7 +218,7 @@ Eigen::VectorXd visualUpdate(FilterState& x, const std::vector<FeatureJacobian>&
   const Eigen::LLT<Eigen::MatrixXd> chol(S);
   chol.matrixL().solveInPlace(W);                     // W = L^-1 H P
   const Eigen::VectorXd v = chol.matrixL().solve(r);  // L^-1 r
-  Eigen::VectorXd dx = W.transpose() * v;       // K r = P H^T L^-T L^-1 r
+  Eigen::VectorXd dx = W.transpose() * v;             // K r = P H^T L^-T L^-1 r
   // P <- P - W^T W  (= P - K S K^T), as a symmetric rank update of the lower half.
   x.P.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose(), -1.0);
   x.P.triangularView<Eigen::StrictlyUpper>() = x.P.transpose().triangularView<Eigen::StrictlyUpper>();
