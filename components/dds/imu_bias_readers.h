@@ -60,6 +60,11 @@ class ImuBiasReaders {
   /// compares them with what the replay and the bias corrector published).
   uint64_t imuReceived() const { return imu_.received(); }
   uint64_t biasReceived() const { return bias_ ? bias_->received() : 0; }
+  /// Sets those two counts as status details (bias_in only with a bias reader).
+  void reportCounts(StatusReporter& status) const {
+    status.setDetail("imu_in", std::to_string(imuReceived()));
+    if (bias_) status.setDetail("bias_in", std::to_string(biasReceived()));
+  }
   /// "/imu0-topic [+ bias-topic]" for start-up logs.
   std::string describe() const { return imu_topic_ + (bias_ ? " + " + bias_topic_ : std::string(" (no bias)")); }
 

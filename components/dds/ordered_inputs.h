@@ -16,8 +16,10 @@
 // never depends on the timeout and the result equals the offline pipeline's.
 // Not thread-safe: the owner serializes access.
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <mutex>
 #include <optional>
 #include <utility>
 
@@ -159,5 +161,23 @@ class OrderedInputs {
   int64_t last_imu_t_ns_ = 0, last_frame_out_t_ns_ = 0, last_fed_imu_t_ns_ = 0;
   uint64_t drops_ = 0;
 };
+
+/// The consumer side of OrderedInputs in a component's worker thread: waits on
+/// `cv` (with `m` guarding `inputs` and `stop`) until an event is released
+/// (true, in `ev`) or `stop` is set (false). Wakes at the inputs' timeout
+/// deadline so that a frame whose IMU never comes is released by the timeout.
+template <typename Inputs>
+bool waitForEvent(Inputs& inputs, std::mutex& m, std::condition_variable& cv, const bool& stop,
+                  typename Inputs::Event& ev) {
+  std::unique_lock<std::mutex> lock(m);
+  for (;;) {
+    if (stop) return false;
+    if (inputs.pop(ev)) return true;
+    if (auto d = inputs.deadline())
+      cv.wait_until(lock, *d);
+    else
+      cv.wait(lock);
+  }
+}
 
 }  // namespace lmsckf::dds

@@ -102,17 +102,7 @@ int run(int argc, char** argv) {
     uint64_t frames = 0, forced = 0;
     for (;;) {
       Inputs::Event ev;
-      {
-        std::unique_lock<std::mutex> lock(m);
-        for (;;) {
-          if (stop) return;
-          if (inputs.pop(ev)) break;
-          if (auto d = inputs.deadline())
-            cv.wait_until(lock, *d);
-          else
-            cv.wait(lock);
-        }
-      }
+      if (!ldds::waitForEvent(inputs, m, cv, stop, ev)) return;
       if (ev.kind == Inputs::Event::Kind::kImu) {
         tracker.addImu(ev.imu);
         continue;
@@ -133,8 +123,7 @@ int run(int argc, char** argv) {
       } catch (const lmsckf::InputError& e) {
         std::cerr << "feature_tracker: frame " << ev.t_ns << " rejected: " << e.what() << "\n";
       }
-      status.setDetail("imu_in", std::to_string(imu_bias.imuReceived()));
-      if (use_bias) status.setDetail("bias_in", std::to_string(imu_bias.biasReceived()));
+      imu_bias.reportCounts(status);
       std::lock_guard<std::mutex> lock(m);
       status.setDetail("order_drops", std::to_string(inputs.drops() + pairer.drops()));
       status.setDetail("bad_input", std::to_string(bad_input));
@@ -148,8 +137,7 @@ int run(int argc, char** argv) {
   cv.notify_all();
   worker.join();
   // Final totals for the last (alive=false) status.
-  status.setDetail("imu_in", std::to_string(imu_bias.imuReceived()));
-  if (use_bias) status.setDetail("bias_in", std::to_string(imu_bias.biasReceived()));
+  imu_bias.reportCounts(status);
   status.stop();
   return 0;
 }

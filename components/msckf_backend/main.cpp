@@ -96,17 +96,7 @@ int run(int argc, char** argv) {
     uint64_t forced = 0, odometry = 0;
     for (;;) {
       Inputs::Event ev;
-      {
-        std::unique_lock<std::mutex> lock(m);
-        for (;;) {
-          if (stop) return;
-          if (inputs.pop(ev)) break;
-          if (auto d = inputs.deadline())
-            cv.wait_until(lock, *d);
-          else
-            cv.wait(lock);
-        }
-      }
+      if (!ldds::waitForEvent(inputs, m, cv, stop, ev)) return;
       if (ev.kind == Inputs::Event::Kind::kImu) {
         estimator.addImu(ev.imu);
         if (out_odom_imu) {
@@ -139,8 +129,7 @@ int run(int argc, char** argv) {
       status.setDetail("resets", std::to_string(st.resets));
       status.setDetail("mean_frame_ms", std::to_string(st.mean_frame_ms));
       status.setDetail("released_by_timeout", std::to_string(forced));
-      status.setDetail("imu_in", std::to_string(imu_bias.imuReceived()));
-      if (use_bias) status.setDetail("bias_in", std::to_string(imu_bias.biasReceived()));
+      imu_bias.reportCounts(status);
       std::lock_guard<std::mutex> lock(m);
       status.setDetail("order_drops", std::to_string(inputs.drops()));
       status.setDetail("bad_input", std::to_string(bad_input));
@@ -154,8 +143,7 @@ int run(int argc, char** argv) {
   cv.notify_all();
   worker.join();
   // Final totals for the last (alive=false) status.
-  status.setDetail("imu_in", std::to_string(imu_bias.imuReceived()));
-  if (use_bias) status.setDetail("bias_in", std::to_string(imu_bias.biasReceived()));
+  imu_bias.reportCounts(status);
   // Late planners and the listener must get everything that was published.
   out_odom.waitForAcknowledgments(std::chrono::milliseconds(500));
   status.stop();
