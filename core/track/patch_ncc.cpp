@@ -1,5 +1,6 @@
 #include "track/patch_ncc.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace lmsckf::track {
@@ -22,7 +23,12 @@ bool samplePatch(const cv::Mat& img, const cv::Point2f& p, int r, float* out) {
 }
 
 double zncc(const float* a, const float* b, int n, double min_variance) {
-  if (n <= 0) return 0.0;
+  return znccWithVariances(a, b, n, min_variance).zncc;
+}
+
+ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_variance) {
+  ZnccResult r;
+  if (n <= 0) return r;
   double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
   for (int i = 0; i < n; ++i) {
     const double x = a[i], y = b[i];
@@ -30,8 +36,24 @@ double zncc(const float* a, const float* b, int n, double min_variance) {
   }
   const double ma = sa / n, mb = sb / n;
   const double va = saa / n - ma * ma, vb = sbb / n - mb * mb;
-  if (!(va >= min_variance && vb >= min_variance)) return 0.0;
-  return (sab / n - ma * mb) / std::sqrt(va * vb);
+  r.var_a = va;
+  r.var_b = vb;
+  if (!(va >= min_variance && vb >= min_variance)) return r;
+  r.zncc = (sab / n - ma * mb) / std::sqrt(va * vb);
+  return r;
+}
+
+double bilinearNoiseGain(const cv::Point2f& p) {
+  const double ax = double(p.x) - std::floor(double(p.x)), ay = double(p.y) - std::floor(double(p.y));
+  return ((1.0 - ax) * (1.0 - ax) + ax * ax) * ((1.0 - ay) * (1.0 - ay) + ay * ay);
+}
+
+bool znccAccepts(const ZnccResult& z, double threshold, double noise_var_a, double noise_var_b, double min_factor) {
+  if (!(z.var_a > 0.0 && z.var_b > 0.0)) return false;
+  const double keep_a = std::max(0.0, 1.0 - noise_var_a / z.var_a);
+  const double keep_b = std::max(0.0, 1.0 - noise_var_b / z.var_b);
+  const double factor = std::max(std::sqrt(keep_a * keep_b), min_factor);
+  return z.zncc >= threshold * std::min(factor, 1.0);
 }
 
 }  // namespace lmsckf::track

@@ -16,4 +16,25 @@ bool samplePatch(const cv::Mat& img, const cv::Point2f& p, int r, float* out);
 /// (variance below min_variance grey levels^2: nothing to correlate).
 double zncc(const float* a, const float* b, int n, double min_variance = 1.0);
 
+/// ZNCC with the two patch variances (grey levels^2) it was computed from.
+struct ZnccResult {
+  double zncc = 0.0;
+  double var_a = 0.0;
+  double var_b = 0.0;
+};
+ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_variance = 1.0);
+
+/// Variance factor of bilinear sampling at p: white noise of variance s^2 in
+/// the image has variance s^2 * bilinearNoiseGain(p) in a patch sampled at p
+/// (1 at integer positions, 1/4 halfway between four pixels).
+double bilinearNoiseGain(const cv::Point2f& p);
+
+/// Noise-aware acceptance of a ZNCC: additive noise of variances noise_var_a,
+/// noise_var_b lowers the correlation of a perfect match to
+/// sqrt((1 - noise_var_a / var_a) (1 - noise_var_b / var_b)) (Spearman's
+/// attenuation), so the threshold is scaled by that factor, but never below
+/// min_factor (a patch that is mostly noise cannot be judged, nor accepted).
+/// With zero noise this is zncc >= threshold.
+bool znccAccepts(const ZnccResult& z, double threshold, double noise_var_a, double noise_var_b, double min_factor);
+
 }  // namespace lmsckf::track

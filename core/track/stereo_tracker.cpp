@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "track/grid_detector.h"
+#include "track/image_noise.h"
 #include "track/patch_ncc.h"
 #include "track/stereo_geometry.h"
 #include "track/two_point_ransac.h"
@@ -139,6 +140,7 @@ void StereoTracker::trackTemporal(const std::vector<Track>& prev, int64_t t_ns, 
   // auto-exposure); KLT's SSD would pull the patch towards whatever matches
   // the new brightness, so the previous image is rescaled to the current gain.
   const std::vector<cv::Mat>* prev_pyr = &prev_pyr0_;
+  prev_img_noise_var_ = prev_noise_var0_;
   if (config_.klt_gain_compensation && prev_mean_grey_ > 1.0 && cur_mean_grey_ > 1.0) {
     const double gain = cur_mean_grey_ / prev_mean_grey_;
     if (std::abs(gain - 1.0) > 0.02) {
@@ -146,6 +148,7 @@ void StereoTracker::trackTemporal(const std::vector<Track>& prev, int64_t t_ns, 
       prev_pyr0_[0].convertTo(scaled, -1, gain, 0.0);
       buildPyramid(scaled, gain_pyr0_, true);
       prev_pyr = &gain_pyr0_;
+      prev_img_noise_var_ = prev_noise_var0_ * gain * gain;
       stats_.gain_compensated = true;
     }
   }
@@ -245,6 +248,13 @@ void StereoTracker::trackTemporal(const std::vector<Track>& prev, int64_t t_ns, 
   stats_.prediction_error_px_median = median(pred_err);
 }
 
+bool StereoTracker::patchesMatch(const float* a, const float* b, int n, double threshold, double noise_var_a,
+                                 double noise_var_b) const {
+  const ZnccResult z = znccWithVariances(a, b, n);
+  if (!config_.zncc_noise_aware) return z.zncc >= threshold;
+  return znccAccepts(z, threshold, noise_var_a, noise_var_b, config_.zncc_noise_min_factor);
+}
+
 double StereoTracker::meanGrey(const cv::Mat& img) {
   // Every 8th pixel of every 8th row: the gain, not the exact mean, is wanted.
   uint64_t sum = 0, n = 0;
@@ -257,7 +267,8 @@ double StereoTracker::meanGrey(const cv::Mat& img) {
 
 void StereoTracker::checkTemporalAppearance(const std::vector<cv::Point2f>& p_prev, const cv::Mat& prev_img,
                                             std::vector<Track>& cur, const std::vector<size_t>& prev_index) {
-  if (!(config_.temporal_min_zncc > 0.0) && !(config_.birth_min_zncc > 0.0)) return;
+  if (!(config_.temporal_min_zncc > 0.0) && !(config_.birth_min_zncc > 0.0) && !config_.birth_align) return;
+  std::vector<double> drift;
   const int r = config_.klt_window_px / 2, n = (2 * r + 1) * (2 * r + 1);
   patch_a_.resize(size_t(n));
   patch_b_.resize(size_t(n));
@@ -267,10 +278,29 @@ void StereoTracker::checkTemporalAppearance(const std::vector<cv::Point2f>& p_pr
     bool ok = true;
     // A patch that does not fit (near the border) cannot be judged: kept.
     if (samplePatch(img, cur[j].uv0, r, patch_b_.data())) {
-      if (config_.temporal_min_zncc > 0.0 && samplePatch(prev_img, p_prev[prev_index[j]], r, patch_a_.data()))
-        ok = zncc(patch_a_.data(), patch_b_.data(), n) >= config_.temporal_min_zncc;
-      if (ok && config_.birth_min_zncc > 0.0 && cur[j].birth_patch && int(cur[j].birth_patch->size()) == n)
-        ok = zncc(cur[j].birth_patch->data(), patch_b_.data(), n) >= config_.birth_min_zncc;
+      const double noise_b = noise_var0_ * bilinearNoiseGain(cur[j].uv0);
+      const cv::Point2f& q = p_prev[prev_index[j]];
+      if (config_.temporal_min_zncc > 0.0 && samplePatch(prev_img, q, r, patch_a_.data()))
+        ok = patchesMatch(patch_a_.data(), patch_b_.data(), n, config_.temporal_min_zncc,
+                          prev_img_noise_var_ * bilinearNoiseGain(q), noise_b);
+      const BirthPatch* birth = cur[j].birth_patch.get();
+      if (ok && config_.birth_min_zncc > 0.0 && birth && int(birth->values.size()) == n)
+        ok = patchesMatch(birth->values.data(), patch_b_.data(), n, config_.birth_min_zncc, birth->noise_var, noise_b);
+      // The (cheaper) ZNCC first; alignment only for tracks that passed it.
+      if (ok && config_.birth_align && birth && birth->has_align) {
+        const AlignResult a =
+            alignToTemplate(img, birth->align, cur[j].uv0, 6, 0.05, 2.0 * config_.birth_max_drift_px, &patch_a_);
+        const double d = std::hypot(a.p.x - cur[j].uv0.x, a.p.y - cur[j].uv0.y);
+        if (!a.converged || !(d <= config_.birth_max_drift_px)) {
+          ++stats_.rejected_birth_drift;
+          continue;
+        }
+        drift.push_back(d);
+        if (config_.birth_align_correct && d > 0.0 && inImage(a.p, img, config_.track_border_px)) {
+          cur[j].uv0 = a.p;
+          cur[j].xy0 = calib_.cam0.model.pixelToNormalized(toEigen(a.p));
+        }
+      }
     }
     if (!ok) {
       ++stats_.rejected_zncc_temporal;
@@ -280,6 +310,7 @@ void StereoTracker::checkTemporalAppearance(const std::vector<cv::Point2f>& p_pr
     ++out;
   }
   cur.resize(out);
+  stats_.birth_drift_px_median = median(drift);
 }
 
 void StereoTracker::pruneAndExpire(std::vector<Track>& tracks) {
@@ -329,9 +360,23 @@ void StereoTracker::addNewFeatures(const cv::Mat& cam0, std::vector<Track>& trac
     t.age = 1;
     t.uv0 = p;
     t.xy0 = calib_.cam0.model.pixelToNormalized(toEigen(p));
-    if (config_.birth_min_zncc > 0.0) {
-      auto patch = std::make_shared<std::vector<float>>(size_t(side * side));
-      if (samplePatch(cam0, p, r, patch->data())) t.birth_patch = std::move(patch);
+    if (config_.birth_min_zncc > 0.0 || config_.birth_align) {
+      auto patch = std::make_shared<BirthPatch>();
+      patch->values.resize(size_t(side) * size_t(side));
+      patch->noise_var = noise_var0_ * bilinearNoiseGain(p);
+      if (config_.birth_align) patch->has_align = makeAlignTemplate(cam0, p, r, patch->align);
+      if (samplePatch(cam0, p, r, patch->values.data())) {
+        // A corner whose patch is mostly noise (a dark or enhanced-dark
+        // frame) cannot be matched reliably in cam1 or followed: not born.
+        if (config_.new_min_signal_share > 0.0 && noise_var0_ > 0.0) {
+          const ZnccResult z = znccWithVariances(patch->values.data(), patch->values.data(), side * side);
+          if (!(z.var_a > 0.0 && 1.0 - patch->noise_var / z.var_a >= config_.new_min_signal_share)) {
+            ++stats_.rejected_noisy_new;
+            continue;
+          }
+        }
+        t.birth_patch = std::move(patch);
+      }
     }
     tracks.push_back(t);
   }
@@ -432,6 +477,30 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
     }
   }
 
+  // Left-right check for new features: the cam1 match tracked back into cam0
+  // must return to the corner. At an occlusion boundary the two views see
+  // different backgrounds, and the way back lands elsewhere.
+  std::vector<uint8_t> lr_fail(n, 0);
+  if (config_.stereo_new_lr_check_px > 0.0) {
+    std::vector<size_t> fresh;
+    std::vector<cv::Point2f> q1, q0;
+    for (size_t i = 0; i < n; ++i) {
+      if (tracks[i].id != 0 || !status[i]) continue;
+      fresh.push_back(i);
+      q1.push_back(p1[i]);
+      q0.push_back(p0[i]);
+    }
+    if (!fresh.empty()) {
+      std::vector<uchar> st2;
+      cv::calcOpticalFlowPyrLK(pyr1_, pyr0_, q1, q0, st2, err, win_, std::min(1, config_.pyramid_levels), term_,
+                               cv::OPTFLOW_USE_INITIAL_FLOW, config_.klt_min_eig);
+      for (size_t k = 0; k < fresh.size(); ++k) {
+        const cv::Point2f d = q0[k] - p0[fresh[k]];
+        if (!st2[k] || std::hypot(d.x, d.y) > config_.stereo_new_lr_check_px) lr_fail[fresh[k]] = 1;
+      }
+    }
+  }
+
   const cv::Mat& img0 = pyr0_[0];
   const cv::Mat& img1 = pyr1_[0];
   const int zr = config_.klt_window_px / 2, zn = (2 * zr + 1) * (2 * zr + 1);
@@ -444,7 +513,7 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
       ++stats_.stereo_lost_klt;
       continue;
     }
-    if (ambiguous[i]) {
+    if (ambiguous[i] || lr_fail[i]) {
       ++stats_.rejected_ambiguous;
       continue;
     }
@@ -469,7 +538,10 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
     // the true match correlates at ~0.98, such false ones at ~0.5.
     if (config_.stereo_min_zncc > 0.0 && samplePatch(img0, p0[i], zr, patch_a_.data()) &&
         samplePatch(img1, p1[i], zr, patch_b_.data()) &&
-        zncc(patch_a_.data(), patch_b_.data(), zn) < config_.stereo_min_zncc) {
+        !patchesMatch(patch_a_.data(), patch_b_.data(), zn,
+                      tracks[i].id == 0 ? std::max(config_.stereo_min_zncc, config_.stereo_new_min_zncc)
+                                        : config_.stereo_min_zncc,
+                      noise_var0_ * bilinearNoiseGain(p0[i]), noise_var1_ * bilinearNoiseGain(p1[i]))) {
       ++stats_.rejected_zncc_stereo;
       continue;
     }
@@ -544,8 +616,18 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
   stats_.has_cam1 = has_cam1;
 
   if (config_.klt_gain_compensation) cur_mean_grey_ = meanGrey(images.cam0);
-  buildPyramid(images.cam0, pyr0_, true);                 // source of temporal (next frame), stereo and backward KLT
-  if (has_cam1) buildPyramid(images.cam1, pyr1_, false);  // only ever a KLT target
+  noise_var0_ = noise_var1_ = 0.0;
+  if (config_.zncc_noise_aware) {
+    stats_.noise_sigma_cam0 = noiseSigmaGrey(images.cam0);
+    noise_var0_ = stats_.noise_sigma_cam0 * stats_.noise_sigma_cam0;
+    if (has_cam1) {
+      stats_.noise_sigma_cam1 = noiseSigmaGrey(images.cam1);
+      noise_var1_ = stats_.noise_sigma_cam1 * stats_.noise_sigma_cam1;
+    }
+  }
+  buildPyramid(images.cam0, pyr0_, true);  // source of temporal (next frame), stereo and backward KLT
+  // cam1 is a KLT target, and a source only for the new features' left-right check.
+  if (has_cam1) buildPyramid(images.cam1, pyr1_, config_.stereo_new_lr_check_px > 0.0);
   auto t_phase = std::chrono::steady_clock::now();
   stats_.time_pyramid_ms = std::chrono::duration<double, std::milli>(t_phase - t_start).count();
 
@@ -592,6 +674,7 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
   tracks_.swap(tracks);
   std::swap(prev_pyr0_, pyr0_);
   prev_mean_grey_ = cur_mean_grey_;
+  prev_noise_var0_ = noise_var0_;
   prev_t_ns_ = images.t_ns;
   has_prev_ = true;
   ++frame_index_;

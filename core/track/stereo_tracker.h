@@ -29,6 +29,7 @@
 #include "common/types.h"
 #include "dataset/calibration.h"
 #include "track/gyro_integrator.h"
+#include "track/patch_align.h"
 #include "track/tracker_config.h"
 #include "track/tracker_stats.h"
 
@@ -58,6 +59,12 @@ class StereoTracker {
   void reset();
 
  private:
+  struct BirthPatch {
+    std::vector<float> values;
+    double noise_var = 0.0;  ///< noise variance of the sampled values (grey levels^2)
+    bool has_align = false;  ///< `align` usable (textured, not an edge)
+    AlignTemplate align;     ///< for birth_align
+  };
   struct Track {
     uint64_t id = 0;
     uint32_t age = 0;
@@ -68,7 +75,7 @@ class StereoTracker {
     Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();
     double depth_m = 0.0;  ///< cam0 depth from the last stereo match, 0 = unknown
     /// cam0 patch (KLT window) where the track was born, for birth_min_zncc.
-    std::shared_ptr<const std::vector<float>> birth_patch;
+    std::shared_ptr<const BirthPatch> birth_patch;
   };
 
   void checkImage(const cv::Mat& img, const CameraModel& model, const char* which, int64_t t_ns) const;
@@ -83,6 +90,10 @@ class StereoTracker {
   void pruneAndExpire(std::vector<Track>& tracks);
   void addNewFeatures(const cv::Mat& cam0, std::vector<Track>& tracks);
   void matchStereo(std::vector<Track>& tracks, const std::vector<Track>& prev, bool has_cam1);
+  /// ZNCC test of patch_a_ against patch_b_ (n values) with the noise-aware
+  /// threshold when zncc_noise_aware (noise variances of the two patches).
+  bool patchesMatch(const float* a, const float* b, int n, double threshold, double noise_var_a,
+                    double noise_var_b) const;
   void rejectWithFundamental(const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& b,
                              std::vector<uint8_t>& inlier) const;
 
@@ -103,6 +114,10 @@ class StereoTracker {
   double prev_mean_grey_ = 0.0;
   std::vector<cv::Mat> gain_pyr0_;  ///< previous image rescaled to the current gain (scratch)
   double cur_mean_grey_ = 0.0;
+  // Image noise variances (grey levels^2; 0 when zncc_noise_aware is off):
+  // current cam0 / cam1, previous cam0 (as used by the temporal checks, i.e.
+  // after gain compensation).
+  double noise_var0_ = 0.0, noise_var1_ = 0.0, prev_noise_var0_ = 0.0, prev_img_noise_var_ = 0.0;
   std::vector<Track> tracks_;
   uint64_t next_id_ = 1;
   uint64_t frame_index_ = 0;

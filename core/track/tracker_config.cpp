@@ -26,11 +26,19 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.read("klt_gain_compensation", c.klt_gain_compensation);
   n.readInRange("temporal_min_zncc", c.temporal_min_zncc, 0.0, 1.0);
   n.readInRange("birth_min_zncc", c.birth_min_zncc, 0.0, 1.0);
+  n.read("zncc_noise_aware", c.zncc_noise_aware);
+  n.readInRange("new_min_signal_share", c.new_min_signal_share, 0.0, 1.0);
+  n.read("birth_align", c.birth_align);
+  n.readInRange("birth_max_drift_px", c.birth_max_drift_px, 0.01, 100.0);
+  n.read("birth_align_correct", c.birth_align_correct);
+  n.readInRange("zncc_noise_min_factor", c.zncc_noise_min_factor, 0.0, 1.0);
   n.readInRange("stereo_epipolar_px", c.stereo_epipolar_px, 0.01, 100.0);
   n.readInRange("stereo_default_depth_m", c.stereo_default_depth_m, 0.0, 1e4);
   n.readInRange("stereo_ambiguity_depth_m", c.stereo_ambiguity_depth_m, 0.0, 1e4);
   n.readInRange("stereo_min_depth_m", c.stereo_min_depth_m, 0.0, 1e3);
   n.readInRange("stereo_min_zncc", c.stereo_min_zncc, 0.0, 1.0);
+  n.readInRange("stereo_new_min_zncc", c.stereo_new_min_zncc, 0.0, 1.0);
+  n.readInRange("stereo_new_lr_check_px", c.stereo_new_lr_check_px, 0.0, 100.0);
   n.read("require_stereo_for_new", c.require_stereo_for_new);
   n.readInRange("ransac_threshold_px", c.ransac_threshold_px, 0.01, 100.0);
   n.readInRange("ransac_max_iterations", c.ransac_max_iterations, 1, 100000);
@@ -61,8 +69,12 @@ void TrackerConfig::validate(const std::string& source) const {
   if (!(ransac_confidence > 0.0 && ransac_confidence < 1.0)) bad("ransac_confidence must be in (0, 1)");
   if (ransac_max_iterations < 1) bad("ransac_max_iterations must be >= 1");
   if (!(imu_max_gap_s > 0.0)) bad("imu_max_gap_s must be positive");
-  for (const double z : {temporal_min_zncc, birth_min_zncc, stereo_min_zncc})
-    if (!(z >= 0.0 && z <= 1.0)) bad("temporal_min_zncc, birth_min_zncc and stereo_min_zncc must be in [0, 1]");
+  for (const double z : {temporal_min_zncc, birth_min_zncc, stereo_min_zncc, stereo_new_min_zncc})
+    if (!(z >= 0.0 && z <= 1.0))
+      bad("temporal_min_zncc, birth_min_zncc, stereo_min_zncc and stereo_new_min_zncc must be in [0, 1]");
+  if (!(new_min_signal_share >= 0.0 && new_min_signal_share <= 1.0)) bad("new_min_signal_share must be in [0, 1]");
+  if (!(birth_max_drift_px > 0.0)) bad("birth_max_drift_px must be positive");
+  if (!(zncc_noise_min_factor >= 0.0 && zncc_noise_min_factor <= 1.0)) bad("zncc_noise_min_factor must be in [0, 1]");
   if (imu_buffer_size < 10) bad("imu_buffer_size must be >= 10");
 }
 

@@ -45,7 +45,29 @@ struct TrackerConfig {
   /// Patch at the tracked position vs the patch where the track was born:
   /// catches a track that slowly slid off its point (drift, or a corner whose
   /// background changes behind an occluding edge).
-  double birth_min_zncc = 0.92;
+  double birth_min_zncc = 0.95;
+  /// Every ZNCC threshold (temporal, birth, stereo) is scaled by the
+  /// correlation that the image noise leaves a perfect match
+  /// (sqrt((1 - s_a^2/var_a)(1 - s_b^2/var_b)), s^2 = noise variance estimated
+  /// per image, var = patch variance): strict on bright frames, where
+  /// look-alikes correlate at 0.9, without starving dark or enhanced frames,
+  /// where true matches correlate at 0.8. false = the thresholds as given.
+  bool zncc_noise_aware = true;
+  /// Align each track's patch to the one at its birth (translation, gain
+  /// and offset free; core/track/patch_align.h) and drop it when the two
+  /// positions differ by more than birth_max_drift_px: frame-to-frame KLT
+  /// drifts on smooth texture, and the ZNCC cannot see a 1-2 px slide.
+  /// New corners whose patch variance is less than this share signal (the
+  /// rest is the image noise, zncc_noise_aware's estimate) are not born: in
+  /// an enhanced dark frame they match look-alikes in cam1. 0 = off.
+  double new_min_signal_share = 0.8;
+  bool birth_align = true;
+  double birth_max_drift_px = 0.5;
+  /// Move the track to the aligned position (removes the drift instead of
+  /// only bounding it).
+  bool birth_align_correct = false;
+  /// The noise lowers a threshold by at most this factor.
+  double zncc_noise_min_factor = 0.8;
 
   // --- Stereo (left -> right), checked against the epipolar constraint ----
   double stereo_epipolar_px = 2.0;      ///< max distance to the epipolar line in cam1 (px)
@@ -56,7 +78,14 @@ struct TrackerConfig {
   double stereo_min_depth_m = 0.1;  ///< a match implying a closer point is rejected
   /// cam0 patch vs cam1 patch at the match (0 = off): a KLT that converged
   /// on different structure along the epipolar line passes the epipolar test.
-  double stereo_min_zncc = 0.9;
+  double stereo_min_zncc = 0.92;
+  /// The same for a new feature's first match (the depth every later match
+  /// is seeded from): a corner on an occlusion boundary looks different from
+  /// the two cameras (the background shifts by the disparity difference).
+  double stereo_new_min_zncc = 0.92;
+  /// A new feature's cam1 match tracked back into cam0 must return within
+  /// this distance (px; 0 = off): left-right consistency.
+  double stereo_new_lr_check_px = 0.0;
   bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
 
   // --- Temporal outlier rejection: gyro-aided two-point RANSAC -------------

@@ -11,7 +11,8 @@ std::string TrackerStats::csvHeader() {
          "rejected_epipolar,rejected_depth,rejected_ambiguous,stereo_epipolar_px_median,features_out,features_out_"
          "stereo,time_ms,"
          "time_pyramid_ms,time_temporal_ms,time_detect_ms,time_stereo_ms,rejected_zncc_temporal,gain_compensated,"
-         "rejected_zncc_stereo";
+         "rejected_zncc_stereo,noise_sigma_cam0,noise_sigma_cam1,rejected_birth_drift,birth_drift_px_median,rejected_"
+         "noisy_new";
 }
 
 std::string TrackerStats::csvRow() const {
@@ -24,7 +25,9 @@ std::string TrackerStats::csvRow() const {
      << stereo_matched << ',' << stereo_lost_klt << ',' << rejected_epipolar << ',' << rejected_depth << ','
      << rejected_ambiguous << ',' << stereo_epipolar_px_median << ',' << features_out << ',' << features_out_stereo
      << ',' << time_ms << ',' << time_pyramid_ms << ',' << time_temporal_ms << ',' << time_detect_ms << ','
-     << time_stereo_ms << ',' << rejected_zncc_temporal << ',' << int(gain_compensated) << ',' << rejected_zncc_stereo;
+     << time_stereo_ms << ',' << rejected_zncc_temporal << ',' << int(gain_compensated) << ',' << rejected_zncc_stereo
+     << ',' << noise_sigma_cam0 << ',' << noise_sigma_cam1 << ',' << rejected_birth_drift << ','
+     << birth_drift_px_median << ',' << rejected_noisy_new;
   return os.str();
 }
 

@@ -24,6 +24,8 @@ struct TrackerStats {
   int rejected_forward_backward = 0;
   int rejected_ransac_cam0 = 0;
   int rejected_zncc_temporal = 0;            ///< patch unlike the previous one or the one at birth
+  int rejected_birth_drift = 0;              ///< aligned to its birth patch more than birth_max_drift_px away
+  double birth_drift_px_median = -1.0;       ///< |aligned - tracked| over aligned tracks, -1 if none
   bool gain_compensated = false;             ///< previous image rescaled to this frame's mean grey
   int rejected_ransac_cam1 = 0;              ///< cam1 observation dropped (track kept mono)
   int pruned_grid = 0;                       ///< removed to keep the per-cell budget / max_features
@@ -31,8 +33,9 @@ struct TrackerStats {
   double prediction_error_px_median = -1.0;  ///< |gyro-predicted - tracked| cam0, -1 if none
 
   // Detection
-  int detected = 0;      ///< new corners accepted as candidates
-  int new_features = 0;  ///< candidates that became tracks
+  int detected = 0;            ///< new corners accepted as candidates
+  int new_features = 0;        ///< candidates that became tracks
+  int rejected_noisy_new = 0;  ///< candidates whose patch is mostly noise (new_min_signal_share)
 
   // Stereo (cam0 -> cam1, all features of this frame)
   int stereo_attempted = 0;
@@ -43,6 +46,9 @@ struct TrackerStats {
   int rejected_ambiguous = 0;               ///< new feature whose near-seeded match landed elsewhere
   int rejected_zncc_stereo = 0;             ///< cam1 patch unlike the cam0 patch
   double stereo_epipolar_px_median = -1.0;  ///< over accepted matches, -1 if none
+
+  // Image noise (grey levels, noiseSigmaGrey), for the noise-aware ZNCC tests; 0 when off
+  double noise_sigma_cam0 = 0.0, noise_sigma_cam1 = 0.0;
 
   // Output
   int features_out = 0;

@@ -7,6 +7,7 @@
 
 using lmsckf::track::samplePatch;
 using lmsckf::track::zncc;
+using lmsckf::track::ZnccResult;
 
 TEST(PatchNcc, BilinearSampleAndBorder) {
   cv::Mat img(20, 20, CV_8UC1);
@@ -36,4 +37,52 @@ TEST(PatchNcc, GainInvariantAndSeparatesShiftedTexture) {
   EXPECT_LT(zncc(a.data(), c.data(), n), 0.8);   // other structure 12 px away
   const std::vector<float> flat(n, 50.f);
   EXPECT_EQ(zncc(a.data(), flat.data(), n), 0.0);
+}
+
+TEST(PatchNcc, NoiseAwareThresholdFollowsTheAttenuation) {
+  using lmsckf::track::bilinearNoiseGain;
+  using lmsckf::track::znccAccepts;
+  using lmsckf::track::znccWithVariances;
+  EXPECT_DOUBLE_EQ(bilinearNoiseGain(cv::Point2f(3.f, 4.f)), 1.0);
+  EXPECT_DOUBLE_EQ(bilinearNoiseGain(cv::Point2f(3.5f, 4.5f)), 0.25);
+  // The same texture patch twice, with independent noise of sigma 12 grey:
+  // the correlation of this perfect match falls to what the noise leaves.
+  const cv::Mat tex = lmsckf::test::proceduralTexture(200, 200, 5);
+  cv::Mat noisy_a, noisy_b, noise(tex.size(), CV_16SC1);
+  cv::RNG rng(3);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 12.0);
+  cv::Mat t16;
+  tex.convertTo(t16, CV_16SC1);
+  cv::Mat(t16 + noise).convertTo(noisy_a, CV_8UC1);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 12.0);
+  cv::Mat(t16 + noise).convertTo(noisy_b, CV_8UC1);
+  const int r = 7, n = (2 * r + 1) * (2 * r + 1);
+  std::vector<float> a(n), b(n), c(n);
+  int accepted_aware = 0, accepted_fixed = 0, look_alike_accepted = 0, patches = 0;
+  for (int v = 20; v < 180; v += 16) {
+    for (int u = 20; u < 168; u += 16) {
+      ASSERT_TRUE(samplePatch(noisy_a, cv::Point2f(float(u), float(v)), r, a.data()));
+      ASSERT_TRUE(samplePatch(noisy_b, cv::Point2f(float(u), float(v)), r, b.data()));
+      ASSERT_TRUE(samplePatch(noisy_b, cv::Point2f(float(u + 12), float(v)), r, c.data()));
+      const auto z = znccWithVariances(a.data(), b.data(), n);
+      ++patches;
+      accepted_fixed += z.zncc >= 0.95;
+      accepted_aware += znccAccepts(z, 0.95, 144.0, 144.0, 0.5);
+      look_alike_accepted += znccAccepts(znccWithVariances(a.data(), c.data(), n), 0.95, 144.0, 144.0, 0.5);
+    }
+  }
+  EXPECT_LT(accepted_fixed, patches / 2);       // a fixed 0.95 starves the noisy frame
+  EXPECT_GT(accepted_aware, 8 * patches / 10);  // the noise-aware one keeps the true matches
+  EXPECT_EQ(look_alike_accepted, 0);            // and still rejects structure 12 px away
+  // Without noise the test is the plain threshold.
+  const auto same = znccWithVariances(a.data(), a.data(), n);
+  EXPECT_TRUE(znccAccepts(same, 0.95, 0.0, 0.0, 0.5));
+  ZnccResult low;
+  low.zncc = 0.9;
+  low.var_a = low.var_b = 400.0;
+  EXPECT_FALSE(znccAccepts(low, 0.95, 0.0, 0.0, 0.5));
+  // The floor: a patch that is mostly noise lowers the threshold at most to min_factor.
+  low.zncc = 0.5;
+  EXPECT_FALSE(znccAccepts(low, 0.95, 390.0, 390.0, 0.8));
+  EXPECT_TRUE(znccAccepts(low, 0.95, 390.0, 390.0, 0.5));
 }

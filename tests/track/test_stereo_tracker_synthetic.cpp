@@ -18,6 +18,7 @@
 using namespace lmsckf;
 using lmsckf::track::StereoTracker;
 using lmsckf::track::TrackerConfig;
+using lmsckf::track::TrackerStats;
 
 namespace {
 
@@ -193,7 +194,7 @@ TEST(StereoTrackerSynthetic, GridBudgetAndMaxFeaturesHold) {
 
 // A light ramp (each frame 35 % darker, like the synthetic dark episodes'
 // 0.4 s ramps at 20 Hz): with gain compensation KLT tracks as in constant
-// light; the appearance checks are gain-invariant and reject nothing.
+// light; the appearance checks are gain-invariant and reject almost nothing.
 TEST(StereoTrackerSynthetic, LightRampIsGainCompensated) {
   const RotationScene sc;
   auto ramp = [&](int k) {
@@ -214,7 +215,7 @@ TEST(StereoTrackerSynthetic, LightRampIsGainCompensated) {
     for (int k = 1; k <= 3; ++k) {
       const FeatureFrame fk = tracker.track(ramp(k));
       EXPECT_EQ(tracker.lastStats().gain_compensated, compensate);
-      zncc_rejected += tracker.lastStats().rejected_zncc_temporal;
+      zncc_rejected += tracker.lastStats().rejected_zncc_temporal + tracker.lastStats().rejected_birth_drift;
       for (const auto& f : fk.features)
         if (first.count(f.id) && k == 3) err.push_back((f.uv0_px - sc.truthPixel(first[f.id], k)).norm());
     }
@@ -226,7 +227,7 @@ TEST(StereoTrackerSynthetic, LightRampIsGainCompensated) {
   ASSERT_GT(err_on.size(), 120u);
   EXPECT_LT(median(err_on), 0.25);
   EXPECT_LT(*std::max_element(err_on.begin(), err_on.end()), 1.0);
-  EXPECT_LE(rej_on, 3);
+  EXPECT_LE(rej_on, 6);  // of ~170 tracks: the darkest frame is 27 % of the first
   // Without compensation the same ramp costs tracks or accuracy.
   EXPECT_TRUE(err_off.size() < err_on.size() || median(err_off) > median(err_on));
 }
@@ -253,4 +254,62 @@ TEST(StereoTrackerSynthetic, StereoZnccRejectsUnrelatedRightImage) {
   EXPECT_GT(off, 5);  // false matches inside the 2 px epipolar band
   EXPECT_LE(on, 2);
   EXPECT_GE(rej_on, off - 2);
+}
+
+// A dim, very noisy frame (an enhanced dark frame: sigma 25 grey on a texture
+// of a few tens): corners whose patch is mostly noise are not born when
+// new_min_signal_share asks for signal, and the noise estimate says why.
+TEST(StereoTrackerSynthetic, NoisyCornersAreNotBorn) {
+  const RotationScene sc;
+  StereoImages s = sc.frame(0);
+  cv::RNG rng(5);
+  for (cv::Mat* img : {&s.cam0, &s.cam1}) {
+    cv::Mat f, noise(img->size(), CV_32FC1);
+    img->convertTo(f, CV_32FC1, 0.3, 90.0);  // 30 % contrast
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, 25.0);
+    cv::Mat(f + noise).convertTo(*img, CV_8UC1);
+  }
+  auto run = [&](double share, TrackerStats& st) {
+    TrackerConfig cfg;
+    cfg.new_min_signal_share = share;
+    cfg.require_stereo_for_new = false;  // only the birth test decides
+    StereoTracker tracker(sc.calib, cfg);
+    tracker.track(s);
+    st = tracker.lastStats();
+  };
+  TrackerStats strict, off;
+  run(0.8, strict);
+  run(0.0, off);
+  EXPECT_NEAR(strict.noise_sigma_cam0, 25.0, 4.0);
+  EXPECT_EQ(off.rejected_noisy_new, 0);
+  EXPECT_GT(strict.rejected_noisy_new, off.new_features / 2);
+  EXPECT_LT(strict.new_features, off.new_features);
+}
+
+// The left-right check (off by default): with the ZNCC test off, matches of an
+// unrelated right image pass the epipolar band; tracked back into cam0 they
+// do not return to their corners.
+TEST(StereoTrackerSynthetic, LeftRightCheckRejectsUnrelatedRightImage) {
+  const RotationScene sc;
+  const cv::Mat other = test::proceduralTexture(752, 480, 99);
+  auto count = [&](double lr_px) {
+    TrackerConfig cfg;
+    cfg.stereo_min_zncc = 0.0;
+    cfg.stereo_new_lr_check_px = lr_px;
+    cfg.require_stereo_for_new = false;
+    StereoTracker tracker(sc.calib, cfg);
+    StereoImages s = sc.frame(0);
+    s.cam1 = other;
+    tracker.track(s);
+    return tracker.lastStats().stereo_matched;
+  };
+  const int off = count(0.0), on = count(0.5);
+  EXPECT_GT(off, 5);
+  EXPECT_LE(on, off / 3);
+  // The same rig with the true right image keeps its matches.
+  TrackerConfig cfg;
+  cfg.stereo_new_lr_check_px = 0.5;
+  StereoTracker tracker(sc.calib, cfg);
+  tracker.track(sc.frame(0));
+  EXPECT_GT(tracker.lastStats().stereo_matched, 120);
 }

@@ -27,6 +27,17 @@ TEST(TrackerConfig, ReadsKeys) {
   EXPECT_DOUBLE_EQ(z.temporal_min_zncc, 0.5);
   EXPECT_DOUBLE_EQ(z.birth_min_zncc, 0.0);
   EXPECT_DOUBLE_EQ(z.stereo_min_zncc, 0.95);
+  const TrackerConfig n = TrackerConfig::fromYaml(
+      ConfigNode::parse("zncc_noise_aware: false\nzncc_noise_min_factor: 0.6\nnew_min_signal_share: 0.5\n"
+                        "birth_align: false\nbirth_max_drift_px: 0.8\nbirth_align_correct: true\n"
+                        "stereo_new_min_zncc: 0.9\n"));
+  EXPECT_FALSE(n.zncc_noise_aware);
+  EXPECT_DOUBLE_EQ(n.zncc_noise_min_factor, 0.6);
+  EXPECT_DOUBLE_EQ(n.new_min_signal_share, 0.5);
+  EXPECT_FALSE(n.birth_align);
+  EXPECT_DOUBLE_EQ(n.birth_max_drift_px, 0.8);
+  EXPECT_TRUE(n.birth_align_correct);
+  EXPECT_DOUBLE_EQ(n.stereo_new_min_zncc, 0.9);
 }
 
 TEST(TrackerConfig, UnknownKeyIsAnErrorNamingIt) {
@@ -48,6 +59,10 @@ TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("pyramid_levels: abc\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_min_zncc: 1.5\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("birth_min_zncc: -0.1\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_new_min_zncc: 1.1\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("zncc_noise_min_factor: -0.5\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("new_min_signal_share: 2\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("birth_max_drift_px: 0\n")), ConfigError);
   TrackerConfig c;
   c.klt_window_px = 4;
   EXPECT_THROW(c.validate(), ConfigError);
