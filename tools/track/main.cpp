@@ -133,15 +133,17 @@ int main(int argc, char** argv) {
         truth_csv.open(truth_out);
         if (!truth_csv) throw lmsckf::InputError(truth_out, "cannot open for writing");
         truth_csv << "t_ns,light,observations,bad_cam0,stereo,bad_cam1,stereo_matched,bad_cam1_now,occl_observations,"
-                     "occl_bad_cam0,occl_stereo,occl_bad_cam1\n";
+                     "occl_bad_cam0,occl_stereo,occl_bad_cam1,bad_cam0_birth_ray,bad_cam1_birth_ray\n";
       }
       if (!truth_obs.empty()) {
         truth_obs_csv.open(truth_obs);
         if (!truth_obs_csv) throw lmsckf::InputError(truth_obs, "cannot open for writing");
-        truth_obs_csv << "t_ns,id,age,u0_px,v0_px,u1_px,v1_px,err_cam0_px,err_cam1_px,err_cam1_now_px,occlusion\n";
+        truth_obs_csv << "t_ns,id,age,u0_px,v0_px,u1_px,v1_px,err_cam0_px,err_cam1_px,err_cam1_now_px,occlusion,err_"
+                         "cam0_ray_px,err_cam1_ray_px\n";
         truth->dumpObservations(&truth_obs_csv);
       }
     }
+    long r_bad0 = 0, r_bad1 = 0;
     long t_obs = 0, t_bad0 = 0, t_st = 0, t_bad1 = 0, t_bad1_now = 0, o_obs = 0, o_bad0 = 0, o_st = 0, o_bad1 = 0;
     int min_stereo_lit = 1 << 30;
     std::vector<double> dark_stereo;
@@ -188,6 +190,8 @@ int main(int argc, char** argv) {
         t_st += ts.stereo;
         t_bad1 += ts.bad_cam1;
         t_bad1_now += ts.bad_cam1_now;
+        r_bad0 += ts.bad_cam0_birth_ray;
+        r_bad1 += ts.bad_cam1_birth_ray;
         o_obs += ts.occl_observations;
         o_bad0 += ts.occl_bad_cam0;
         o_st += ts.occl_stereo;
@@ -198,7 +202,7 @@ int main(int argc, char** argv) {
           truth_csv << s.t_ns << ',' << ts.light << ',' << ts.observations << ',' << ts.bad_cam0 << ',' << ts.stereo
                     << ',' << ts.bad_cam1 << ',' << s.stereo_matched << ',' << ts.bad_cam1_now << ','
                     << ts.occl_observations << ',' << ts.occl_bad_cam0 << ',' << ts.occl_stereo << ','
-                    << ts.occl_bad_cam1 << "\n";
+                    << ts.occl_bad_cam1 << ',' << ts.bad_cam0_birth_ray << ',' << ts.bad_cam1_birth_ray << "\n";
       }
 #endif
       mono += !s.has_cam1;
@@ -243,6 +247,10 @@ int main(int argc, char** argv) {
                 << pct(t_bad1 - o_bad1, t_st - o_st)
                 << " %; stereo matches off the current cam0 pixel's point: " << t_bad1_now << " ("
                 << pct(t_bad1_now, t_st) << " %)\n";
+      std::cout
+          << "truth: checked against the first pixel's ray only (no surface choice at occlusion boundaries): cam0 "
+          << r_bad0 << " off (" << pct(r_bad0, t_obs) << " %), cam1 " << r_bad1 << " off (" << pct(r_bad1, t_st)
+          << " %)\n";
     }
 #endif
   } catch (const std::exception& e) {

@@ -53,31 +53,70 @@ TruthFrameStats SynthTruthChecker::check(const FeatureFrame& frame) {
       Landmark l;
       l.p_W = world_->landmarkAt(0, o.uv0_px, frame.t_ns);
       l.occlusion = l.p_W && isOcclusionBoundary(o.uv0_px, frame.t_ns);
+      if (l.occlusion) {
+        // The point is on the first pixel's ray; only its depth is in doubt:
+        // the depths of the surfaces hit around the pixel.
+        const Eigen::Isometry3d T_W_C0 = T_C0_W.inverse();
+        const Eigen::Vector3d bearing = c.cam0.model.unproject(o.uv0_px);
+        const Eigen::Vector3d ray = bearing / bearing.z();
+        l.candidates.push_back(*l.p_W);
+        for (const double r : {0.5 * kOcclusionRadiusPx, kOcclusionRadiusPx})
+          for (int k = 0; k < 8; ++k) {
+            const double a = k * M_PI / 4.0;
+            const auto p = world_->landmarkAt(0, o.uv0_px + r * Eigen::Vector2d(std::cos(a), std::sin(a)), frame.t_ns);
+            if (!p) continue;
+            const double z = (T_C0_W * *p).z();
+            if (z > 0.0) l.candidates.push_back(T_W_C0 * (z * ray));
+          }
+        l.sse.assign(l.candidates.size(), 0.0);
+      }
       lm = landmarks_.emplace(o.id, l).first;
     }
     if (!lm->second.p_W) continue;
-    const Eigen::Vector3d& p_W = *lm->second.p_W;
-    const bool occl = lm->second.occlusion;
-    double e0 = -1.0, e1 = -1.0, e1_now = -1.0;
+    Landmark& L = lm->second;
+    const bool occl = L.occlusion;
+    auto err0 = [&](const Eigen::Vector3d& p) {
+      const auto uv = c.cam0.model.project(T_C0_W * p);
+      return uv ? (*uv - o.uv0_px).norm() : 1e9;
+    };
+    auto err1 = [&](const Eigen::Vector3d& p) {
+      const auto uv = c.cam1.model.project(T_C1_W * p);
+      return uv ? (*uv - o.uv1_px).norm() : 1e9;
+    };
+    // The landmark: the first pixel's ray, or for an occlusion-boundary track
+    // the candidate surface point that fits it best so far (this frame included).
+    size_t best = 0;
+    if (occl) {
+      for (size_t k = 0; k < L.candidates.size(); ++k) {
+        const double a = o.age >= 2 ? std::min(err0(L.candidates[k]), 10.0) : 0.0;
+        const double b = o.has_cam1 ? std::min(err1(L.candidates[k]), 10.0) : 0.0;
+        L.sse[k] += a * a + b * b;
+        if (L.sse[k] < L.sse[best]) best = k;
+      }
+    }
+    const Eigen::Vector3d p_W = occl ? L.candidates[best] : *L.p_W;
+    double e0 = -1.0, e1 = -1.0, e1_now = -1.0, e0_ray = -1.0, e1_ray = -1.0;
     if (o.age >= 2) {
-      const auto uv = c.cam0.model.project(T_C0_W * p_W);
-      e0 = uv ? (*uv - o.uv0_px).norm() : 1e9;
+      e0 = err0(p_W);
+      e0_ray = err0(*L.p_W);
       ++s.observations;
       s.occl_observations += occl;
       if (e0 > threshold_px_) {
         ++s.bad_cam0;
         s.occl_bad_cam0 += occl;
       }
+      s.bad_cam0_birth_ray += e0_ray > threshold_px_;
     }
     if (o.has_cam1) {
-      const auto uv = c.cam1.model.project(T_C1_W * p_W);
-      e1 = uv ? (*uv - o.uv1_px).norm() : 1e9;
+      e1 = err1(p_W);
+      e1_ray = err1(*L.p_W);
       ++s.stereo;
       s.occl_stereo += occl;
       if (e1 > threshold_px_) {
         ++s.bad_cam1;
         s.occl_bad_cam1 += occl;
       }
+      s.bad_cam1_birth_ray += e1_ray > threshold_px_;
       const std::optional<Eigen::Vector3d> p_now = world_->landmarkAt(0, o.uv0_px, frame.t_ns);
       const auto uv_now = p_now ? c.cam1.model.project(T_C1_W * *p_now) : std::nullopt;
       e1_now = uv_now ? (*uv_now - o.uv1_px).norm() : 1e9;
@@ -86,7 +125,7 @@ TruthFrameStats SynthTruthChecker::check(const FeatureFrame& frame) {
     if (dump_)
       *dump_ << frame.t_ns << ',' << o.id << ',' << o.age << ',' << o.uv0_px.x() << ',' << o.uv0_px.y() << ','
              << (o.has_cam1 ? o.uv1_px.x() : -1.0) << ',' << (o.has_cam1 ? o.uv1_px.y() : -1.0) << ',' << e0 << ','
-             << e1 << ',' << e1_now << ',' << int(occl) << '\n';
+             << e1 << ',' << e1_now << ',' << int(occl) << ',' << e0_ray << ',' << e1_ray << '\n';
   }
   return s;
 }

@@ -11,11 +11,22 @@
 // kOcclusionRadiusPx of their first pixel and counted separately (they are
 // included in the totals: no error is hidden). A tracker cannot reject them
 // from two views; the backend's chi2 gate has to.
+//
+// Which surface such a track belongs to is not decided by the one ray through
+// its first pixel: a corner of a box's silhouette tracked on the box is a
+// fixed point of the box even when its first pixel, 0.3 px off the edge,
+// ray-casts onto the wall behind. Such a track's point is on the ray of its
+// first pixel at one of the depths of the surfaces hit within
+// kOcclusionRadiusPx of that pixel; the depth that fits its observations so
+// far best (least squares, errors capped at 10 px) is its landmark. A
+// T-junction, which slides along the background, fits none of them for long. The counts of the one-ray
+// check are kept (`*_birth_ray`).
 #include <map>
 #include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "common/feature_frame.h"
 #include "synth/generator.h"
@@ -31,6 +42,9 @@ struct TruthFrameStats {
   /// ray-cast from the same frame's cam0 pixel: the stereo match itself is
   /// wrong (not the cam0 track's drift since its first frame).
   int bad_cam1_now = 0;
+  /// bad_cam0 / bad_cam1 when every track is checked against the one ray
+  /// through its first pixel (no surface choice for occlusion-boundary tracks).
+  int bad_cam0_birth_ray = 0, bad_cam1_birth_ray = 0;
   // The subset of the counts above that belongs to tracks born on an occlusion boundary.
   int occl_observations = 0, occl_bad_cam0 = 0, occl_stereo = 0, occl_bad_cam1 = 0;
   double light = 1.0;  ///< illumination factor of the frame
@@ -45,7 +59,8 @@ class SynthTruthChecker {
   SynthTruthChecker(const synth::SynthConfig& config, double threshold_px);
   TruthFrameStats check(const FeatureFrame& frame);
   /// Also write every checked observation (t_ns,id,age,u0,v0,u1,v1,err_cam0_px,
-  /// err_cam1_px,err_cam1_now_px,occlusion; -1 = not checked).
+  /// err_cam1_px,err_cam1_now_px,occlusion,err_cam0_ray_px,err_cam1_ray_px;
+  /// -1 = not checked; *_ray = against the first pixel's ray only).
   void dumpObservations(std::ostream* out) { dump_ = out; }
   const synth::SyntheticWorld& world() const { return *world_; }
   /// True when the scene depth around cam0 pixel uv at t_ns is discontinuous
@@ -59,6 +74,10 @@ class SynthTruthChecker {
   struct Landmark {
     std::optional<Eigen::Vector3d> p_W;
     bool occlusion = false;
+    /// Occlusion boundary: p_W first, then the other surfaces' points
+    /// around the first pixel, with their running sums of squared errors.
+    std::vector<Eigen::Vector3d> candidates;
+    std::vector<double> sse;
   };
   std::unique_ptr<synth::SyntheticWorld> world_;
   double threshold_px_;
