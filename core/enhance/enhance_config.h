@@ -52,8 +52,11 @@ struct ClaheParams {
 /// kAuto: enhance when the pooled mean grey of the pair drops below
 /// `dark_enter_mean`; stop when it rises above `dark_leave_mean`.
 struct AutoParams {
-  double dark_enter_mean = 50.0;
-  double dark_leave_mean = 70.0;
+  // 30 / 45 (were 50 / 70): the noise-aware tracker keeps dim frames down to
+  // mean ~30 on its own, and enhancing them only adds amplified noise
+  // (docs/evaluation.md, "Auto-mode thresholds").
+  double dark_enter_mean = 30.0;
+  double dark_leave_mean = 45.0;
   int sample_step = 4;  ///< the mean is taken on every sample_step-th row and column
 };
 

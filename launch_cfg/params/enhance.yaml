@@ -27,6 +27,6 @@ clahe:
 
 # mode auto: enhance while the pooled mean grey of the pair is dark
 auto:
-  dark_enter_mean: 50     # switch on below this mean grey
-  dark_leave_mean: 70     # switch off above this one (hysteresis)
+  dark_enter_mean: 30     # switch on below this mean grey
+  dark_leave_mean: 45     # switch off above this one (hysteresis)
   sample_step: 4          # the mean uses every 4th row and column
