@@ -43,6 +43,14 @@ ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_v
   return r;
 }
 
+double patchVariance(const float* v, int n) {
+  if (n <= 0) return 0.0;
+  double s = 0, ss = 0;
+  for (int i = 0; i < n; ++i) s += v[i], ss += double(v[i]) * v[i];
+  const double mean = s / n;
+  return ss / n - mean * mean;
+}
+
 double bilinearNoiseGain(const cv::Point2f& p) {
   const double ax = double(p.x) - std::floor(double(p.x)), ay = double(p.y) - std::floor(double(p.y));
   return ((1.0 - ax) * (1.0 - ax) + ax * ax) * ((1.0 - ay) * (1.0 - ay) + ay * ay);

@@ -16,6 +16,9 @@ bool samplePatch(const cv::Mat& img, const cv::Point2f& p, int r, float* out);
 /// (variance below min_variance grey levels^2: nothing to correlate).
 double zncc(const float* a, const float* b, int n, double min_variance = 1.0);
 
+/// Variance (grey levels^2) of n values.
+double patchVariance(const float* v, int n);
+
 /// ZNCC with the two patch variances (grey levels^2) it was computed from.
 struct ZnccResult {
   double zncc = 0.0;

@@ -360,22 +360,23 @@ void StereoTracker::addNewFeatures(const cv::Mat& cam0, std::vector<Track>& trac
     t.age = 1;
     t.uv0 = p;
     t.xy0 = calib_.cam0.model.pixelToNormalized(toEigen(p));
-    if (config_.birth_min_zncc > 0.0 || config_.birth_align) {
+    const bool keep_birth_patch = config_.birth_min_zncc > 0.0 || config_.birth_align;
+    if (keep_birth_patch || (config_.new_min_signal_share > 0.0 && noise_var0_ > 0.0)) {
       auto patch = std::make_shared<BirthPatch>();
       patch->values.resize(size_t(side) * size_t(side));
       patch->noise_var = noise_var0_ * bilinearNoiseGain(p);
-      if (config_.birth_align) patch->has_align = makeAlignTemplate(cam0, p, r, patch->align);
       if (samplePatch(cam0, p, r, patch->values.data())) {
         // A corner whose patch is mostly noise (a dark or enhanced-dark
         // frame) cannot be matched reliably in cam1 or followed: not born.
         if (config_.new_min_signal_share > 0.0 && noise_var0_ > 0.0) {
-          const ZnccResult z = znccWithVariances(patch->values.data(), patch->values.data(), side * side);
-          if (!(z.var_a > 0.0 && 1.0 - patch->noise_var / z.var_a >= config_.new_min_signal_share)) {
+          const double var = patchVariance(patch->values.data(), side * side);
+          if (!(var > 0.0 && 1.0 - patch->noise_var / var >= config_.new_min_signal_share)) {
             ++stats_.rejected_noisy_new;
             continue;
           }
         }
-        t.birth_patch = std::move(patch);
+        if (config_.birth_align) patch->has_align = makeAlignTemplate(cam0, p, r, patch->align);
+        if (keep_birth_patch) t.birth_patch = std::move(patch);
       }
     }
     tracks.push_back(t);
@@ -452,12 +453,14 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
   // (stereo_ambiguity_depth_m) must land on the same spot; in periodic
   // texture the two seeds converge to different look-alikes along the
   // epipolar line, which the epipolar test cannot see.
+  std::vector<size_t> new_matched;  // new features (id 0) whose stereo KLT converged
+  for (size_t i = 0; i < n; ++i)
+    if (tracks[i].id == 0 && status[i]) new_matched.push_back(i);
   std::vector<uint8_t> ambiguous(n, 0);
   if (config_.stereo_ambiguity_depth_m > 0.0) {
     std::vector<size_t> fresh;
     std::vector<cv::Point2f> q0, q1;
-    for (size_t i = 0; i < n; ++i) {
-      if (tracks[i].id != 0 || !status[i]) continue;
+    for (const size_t i : new_matched) {
       const Eigen::Vector3d p_C1 =
           config_.stereo_ambiguity_depth_m * (R_C1_C0_ * tracks[i].xy0.homogeneous()) + t_C1_C0_;
       const std::optional<Eigen::Vector2d> uv = m1.project(p_C1);
@@ -481,23 +484,18 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
   // must return to the corner. At an occlusion boundary the two views see
   // different backgrounds, and the way back lands elsewhere.
   std::vector<uint8_t> lr_fail(n, 0);
-  if (config_.stereo_new_lr_check_px > 0.0) {
-    std::vector<size_t> fresh;
+  if (config_.stereo_new_lr_check_px > 0.0 && !new_matched.empty()) {
     std::vector<cv::Point2f> q1, q0;
-    for (size_t i = 0; i < n; ++i) {
-      if (tracks[i].id != 0 || !status[i]) continue;
-      fresh.push_back(i);
+    for (const size_t i : new_matched) {
       q1.push_back(p1[i]);
       q0.push_back(p0[i]);
     }
-    if (!fresh.empty()) {
-      std::vector<uchar> st2;
-      cv::calcOpticalFlowPyrLK(pyr1_, pyr0_, q1, q0, st2, err, win_, std::min(1, config_.pyramid_levels), term_,
-                               cv::OPTFLOW_USE_INITIAL_FLOW, config_.klt_min_eig);
-      for (size_t k = 0; k < fresh.size(); ++k) {
-        const cv::Point2f d = q0[k] - p0[fresh[k]];
-        if (!st2[k] || std::hypot(d.x, d.y) > config_.stereo_new_lr_check_px) lr_fail[fresh[k]] = 1;
-      }
+    std::vector<uchar> st2;
+    cv::calcOpticalFlowPyrLK(pyr1_, pyr0_, q1, q0, st2, err, win_, std::min(1, config_.pyramid_levels), term_,
+                             cv::OPTFLOW_USE_INITIAL_FLOW, config_.klt_min_eig);
+    for (size_t k = 0; k < new_matched.size(); ++k) {
+      const cv::Point2f d = q0[k] - p0[new_matched[k]];
+      if (!st2[k] || std::hypot(d.x, d.y) > config_.stereo_new_lr_check_px) lr_fail[new_matched[k]] = 1;
     }
   }
 

@@ -6,10 +6,8 @@
 // (its readers and its frame_ack writer matched); this process acknowledges
 // every cam0 image it received, so nothing is lost to discovery or to a
 // loaded machine, and no sleeps are needed.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,6 +22,7 @@
 #include <vector>
 
 #include "common/run_tool.h"
+#include "common/spawn_logged.h"
 #include "common/test_paths.h"
 #include "dataset_bag/rosbag_source.h"
 #include "dds/component.h"
@@ -31,8 +30,6 @@
 #include "dds/endpoint.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
-
-extern char** environ;
 
 namespace lmsckf::dds {
 namespace {
@@ -142,16 +139,8 @@ Received replayAndReceive(const std::string& dataset, const std::string& log) {
     args.push_back("--remap");
     args.push_back(t + ":=" + ownTopic(t));
   }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid = test::spawnLogged(std::move(args), log, /*append=*/false);
+  const int rc = pid > 0 ? 0 : -1;
   EXPECT_EQ(rc, 0) << "cannot spawn " << kReplay;
   auto finish = [&] {
     {

@@ -2,9 +2,7 @@
 // Shared by the component-graph tests (test_graph.cpp, test_graph_netns.cpp):
 // spawning and reaping processes with logs, the synthetic clip, the
 // lmsckf_run reference trajectory and the TUM comparison.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,7 +16,7 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "common/spawn_logged.h"
 
 namespace lmsckf::test::graph {
 
@@ -34,17 +32,9 @@ struct Child {
 
 /// Starts argv[0] (searched in PATH when it has no '/') with stdout+stderr appended to `log`.
 inline Child spawnCommand(std::vector<std::string> argv_strings, const std::string& log) {
-  std::vector<char*> argv;
-  for (auto& a : argv_strings) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
   Child c;
   c.name = argv_strings.front();
-  if (posix_spawnp(&c.pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) c.pid = -1;
-  posix_spawn_file_actions_destroy(&fa);
+  c.pid = spawnLogged(std::move(argv_strings), log, /*append=*/true);
   return c;
 }
 
