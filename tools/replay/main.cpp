@@ -140,6 +140,14 @@ int run(int argc, char** argv) {
     if (!ok) throw std::runtime_error("components not ready within 60 s (check the domain id and that they run)");
     if (lossless && !acks.waitForMatched(1, std::chrono::seconds(10)))
       throw std::runtime_error("no frame_ack writer matched (is msckf_backend running?)");
+    // A component reports ready when its readers have matched our writers;
+    // discovery is not symmetric in time, and a sample written before our
+    // writer has matched a reader never reaches it (volatile durability):
+    // in lossless mode the first frame would be lost and its ack never come.
+    if (lossless &&
+        !(cam0.waitForMatched(1, std::chrono::seconds(10)) && cam1.waitForMatched(1, std::chrono::seconds(10)) &&
+          imu.waitForMatched(1, std::chrono::seconds(10))))
+      throw std::runtime_error("no reader matched the image/IMU topics within 10 s");
   }
 
   uint64_t frames = 0, imu_count = 0, dropped = 0, late = 0, ack_timeouts = 0, missing_right = 0, skipped = 0;
