@@ -72,6 +72,13 @@ StereoTracker::StereoTracker(const StereoCalibration& calibration, const Tracker
   R_C1_C0_ = T_C1_C0.rotation();
   t_C1_C0_ = T_C1_C0.translation();
   E_ = essentialMatrix(R_C1_C0_, t_C1_C0_);
+  if (config_.landmark_check) {
+    LandmarkCheckOptions o;
+    o.gate_cam0_px = config_.landmark_gate_cam0_px;
+    o.gate_cam1_px = config_.landmark_gate_cam1_px;
+    o.min_landmarks = config_.landmark_min_count;
+    landmark_check_.emplace(R_C1_C0_, t_C1_C0_, calib_.cam0.model.fu(), calib_.cam1.model.fu(), o);
+  }
 }
 
 void StereoTracker::addImu(const ImuSample& sample) {
@@ -89,6 +96,7 @@ void StereoTracker::reset() {
   tracks_.clear();
   prev_pyr0_.clear();
   blocked_.clear();
+  if (landmark_check_) landmark_check_->reset();
 }
 
 void StereoTracker::checkImage(const cv::Mat& img, const CameraModel& model, const char* which, int64_t t_ns) const {
@@ -599,6 +607,44 @@ void StereoTracker::matchStereo(std::vector<Track>& tracks, const std::vector<Tr
   }
 }
 
+void StereoTracker::checkLandmarks(std::vector<Track>& tracks) {
+  landmark_obs_.resize(tracks.size());
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const Track& t = tracks[i];
+    LandmarkObservation& o = landmark_obs_[i];
+    o.id = t.id;
+    o.xy0 = t.xy0;
+    o.has_cam1 = t.has_cam1;
+    o.xy1 = t.xy1;
+    o.depth_m = t.has_cam1 ? t.depth_m : 0.0;
+  }
+  const LandmarkCheckResult r = landmark_check_->process(R_C0cur_C0prev_, prior_ && has_prev_, landmark_obs_);
+  stats_.landmark_pose_trusted = r.pose_trusted;
+  stats_.landmark_count = r.landmarks_used;
+  stats_.landmark_residual_px_median = r.median_residual_px;
+  size_t out = 0;
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const LandmarkVerdict& v = r.verdicts[i];
+    Track& t = tracks[i];
+    if (!v.cam0_consistent) {
+      ++stats_.rejected_landmark_cam0;
+      stats_.stereo_matched -= int(t.has_cam1);
+      continue;
+    }
+    if (!v.cam1_consistent) {
+      ++stats_.rejected_landmark_cam1;
+      --stats_.stereo_matched;
+      t.has_cam1 = false;
+      // The next stereo match starts from the landmark's depth, not from a
+      // far seed that can land on the look-alike again.
+      t.depth_m = v.predicted_depth_m;
+    }
+    if (out != i) tracks[out] = std::move(t);
+    ++out;
+  }
+  tracks.resize(out);
+}
+
 FeatureFrame StereoTracker::track(const StereoImages& images) {
   const auto t_start = std::chrono::steady_clock::now();
   checkImage(images.cam0, calib_.cam0.model, "cam0", images.t_ns);
@@ -649,6 +695,8 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
       ++fresh;
     }
   stats_.new_features = fresh;
+  if (landmark_check_) checkLandmarks(tracks);
+  stats_.time_landmark_ms = msSince(t_phase);
 
   FeatureFrame out;
   out.t_ns = images.t_ns;

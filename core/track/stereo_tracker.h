@@ -17,10 +17,13 @@
 //     RANSAC without the prior);
 //  5. grid pruning (longest tracks kept), FAST in cells lacking features;
 //  6. left -> right KLT seeded by the stereo extrinsics and the previous depth,
-//     epipolar check E = [t]x R, depth check; two-point RANSAC on cam1.
+//     epipolar check E = [t]x R, depth check; two-point RANSAC on cam1;
+//  7. landmark check (landmark_check.h): every stereo track must stay
+//     consistent with one 3D point under a pose estimated from all of them.
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -29,6 +32,7 @@
 #include "common/types.h"
 #include "dataset/calibration.h"
 #include "track/gyro_integrator.h"
+#include "track/landmark_check.h"
 #include "track/patch_align.h"
 #include "track/tracker_config.h"
 #include "track/tracker_stats.h"
@@ -94,6 +98,9 @@ class StereoTracker {
   /// threshold when zncc_noise_aware (noise variances of the two patches).
   bool patchesMatch(const float* a, const float* b, int n, double threshold, double noise_var_a,
                     double noise_var_b) const;
+  /// Step 7: ends tracks inconsistent with their landmark in cam0, drops
+  /// inconsistent cam1 observations.
+  void checkLandmarks(std::vector<Track>& tracks);
   void rejectWithFundamental(const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& b,
                              std::vector<uint8_t>& inlier) const;
 
@@ -130,6 +137,9 @@ class StereoTracker {
   Eigen::Matrix3d R_C0cur_C0prev_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d R_C1cur_C1prev_ = Eigen::Matrix3d::Identity();
   bool prior_ = false;
+
+  std::optional<LandmarkCheck> landmark_check_;  ///< when config.landmark_check
+  std::vector<LandmarkObservation> landmark_obs_;
 
   TrackerStats stats_;
   std::mt19937 rng_{12345u};

@@ -40,6 +40,10 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("stereo_new_min_zncc", c.stereo_new_min_zncc, 0.0, 1.0);
   n.readInRange("stereo_new_lr_check_px", c.stereo_new_lr_check_px, 0.0, 100.0);
   n.read("require_stereo_for_new", c.require_stereo_for_new);
+  n.read("landmark_check", c.landmark_check);
+  n.readInRange("landmark_gate_cam0_px", c.landmark_gate_cam0_px, 0.1, 1000.0);
+  n.readInRange("landmark_gate_cam1_px", c.landmark_gate_cam1_px, 0.1, 1000.0);
+  n.readInRange("landmark_min_count", c.landmark_min_count, 3, 100000);
   n.readInRange("ransac_threshold_px", c.ransac_threshold_px, 0.01, 100.0);
   n.readInRange("ransac_max_iterations", c.ransac_max_iterations, 1, 100000);
   n.readInRange("ransac_confidence", c.ransac_confidence, 0.5, 0.999999);
@@ -75,6 +79,9 @@ void TrackerConfig::validate(const std::string& source) const {
   if (!(new_min_signal_share >= 0.0 && new_min_signal_share <= 1.0)) bad("new_min_signal_share must be in [0, 1]");
   if (!(birth_max_drift_px > 0.0)) bad("birth_max_drift_px must be positive");
   if (!(zncc_noise_min_factor >= 0.0 && zncc_noise_min_factor <= 1.0)) bad("zncc_noise_min_factor must be in [0, 1]");
+  if (!(landmark_gate_cam0_px > 0.0) || !(landmark_gate_cam1_px > 0.0))
+    bad("landmark_gate_cam0_px and landmark_gate_cam1_px must be positive");
+  if (landmark_min_count < 3) bad("landmark_min_count must be >= 3 (a pose needs three points)");
   if (imu_buffer_size < 10) bad("imu_buffer_size must be >= 10");
 }
 

@@ -88,6 +88,17 @@ struct TrackerConfig {
   double stereo_new_lr_check_px = 0.0;
   bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
 
+  // --- Landmark check: multi-frame consistency (landmark_check.h) ----------
+  /// Every stereo track must stay consistent with one 3D point under a pose
+  /// estimated from all tracks; catches occlusion-boundary corners that pass
+  /// every two-view test.
+  bool landmark_check = true;
+  double landmark_gate_cam0_px = 2.0;  ///< larger cam0 reprojection error: the track ends
+  /// larger cam1 reprojection error along the epipolar line (a disparity
+  /// error): the cam1 observation is dropped
+  double landmark_gate_cam1_px = 1.5;
+  int landmark_min_count = 12;  ///< fewer landmarks in view: no test this frame
+
   // --- Temporal outlier rejection: gyro-aided two-point RANSAC -------------
   double ransac_threshold_px = 2.0;  ///< distance to the epipolar line (px)
   int ransac_max_iterations = 100;

@@ -47,6 +47,13 @@ struct TrackerStats {
   int rejected_zncc_stereo = 0;             ///< cam1 patch unlike the cam0 patch
   double stereo_epipolar_px_median = -1.0;  ///< over accepted matches, -1 if none
 
+  // Landmark check (multi-frame consistency, landmark_check.h)
+  bool landmark_pose_trusted = false;         ///< the check ran this frame
+  int landmark_count = 0;                     ///< landmarks in view used for the pose
+  double landmark_residual_px_median = -1.0;  ///< cam0 reprojection error of the landmarks, -1 if none
+  int rejected_landmark_cam0 = 0;             ///< tracks ended: inconsistent with their landmark in cam0
+  int rejected_landmark_cam1 = 0;             ///< cam1 observations dropped: inconsistent with the landmark
+
   // Image noise (grey levels, noiseSigmaGrey), for the noise-aware ZNCC tests; 0 when off
   double noise_sigma_cam0 = 0.0, noise_sigma_cam1 = 0.0;
 
@@ -54,8 +61,10 @@ struct TrackerStats {
   int features_out = 0;
   int features_out_stereo = 0;
   double time_ms = 0.0;  ///< wall time of track()
-  // Wall time per phase (ms): pyramids, temporal KLT + checks, detection, stereo.
-  double time_pyramid_ms = 0.0, time_temporal_ms = 0.0, time_detect_ms = 0.0, time_stereo_ms = 0.0;
+  // Wall time per phase (ms): pyramids, temporal KLT + checks, detection, stereo,
+  // landmark check.
+  double time_pyramid_ms = 0.0, time_temporal_ms = 0.0, time_detect_ms = 0.0, time_stereo_ms = 0.0,
+         time_landmark_ms = 0.0;
 
   /// CSV header / row (tools, tests).
   static std::string csvHeader();

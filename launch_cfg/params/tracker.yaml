@@ -41,6 +41,13 @@ stereo_new_min_zncc: 0.92     # the same for a new feature's first match (occlus
 stereo_new_lr_check_px: 0.0   # a new match tracked back cam1 -> cam0 must return within this (px; 0 = off)
 require_stereo_for_new: true
 
+# Landmark check: each stereo track must stay one 3D point under a pose
+# estimated from all of them (catches occlusion-boundary corners)
+landmark_check: true
+landmark_gate_cam0_px: 2.0    # larger cam0 reprojection error: the track ends
+landmark_gate_cam1_px: 1.5    # larger cam1 error along the epipolar line (disparity): its cam1 observation is dropped
+landmark_min_count: 12        # fewer landmarks in view: no test this frame
+
 # Gyro-aided two-point RANSAC on both cameras
 ransac_threshold_px: 2.0
 ransac_max_iterations: 100

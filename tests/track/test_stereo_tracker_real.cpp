@@ -24,6 +24,9 @@ struct RunResult {
   double common_rotation_deg = 0.0;   ///< that rotation's angle
   std::vector<double> prediction_px;  ///< per-frame median gyro-prediction error
   int frames = 0, mono_frames = 0, min_stereo = 1 << 30;
+  // Landmark check: frames it ran, its per-frame median residual, what it removed.
+  int landmark_frames = 0, landmark_rejected = 0, stereo_total = 0;
+  std::vector<double> landmark_residual_px;
 };
 
 RunResult runOver(const std::string& dir, size_t max_frames) {
@@ -54,6 +57,10 @@ RunResult runOver(const std::string& dir, size_t max_frames) {
     if (!st.has_cam1) ++r.mono_frames;
     if (st.has_cam1) r.min_stereo = std::min(r.min_stereo, st.stereo_matched);
     if (st.prediction_error_px_median >= 0) r.prediction_px.push_back(st.prediction_error_px_median);
+    r.landmark_frames += st.landmark_pose_trusted;
+    if (st.landmark_pose_trusted) r.landmark_residual_px.push_back(st.landmark_residual_px_median);
+    r.landmark_rejected += st.rejected_landmark_cam0 + st.rejected_landmark_cam1;
+    r.stereo_total += st.stereo_matched;
     for (const auto& o : f.features) {
       if (o.has_cam1) r.epipolar_px.push_back(track::epipolarDistance(E, o.xy0_norm, o.xy1_norm) * c.cam1.model.fu());
       if (!first.count(o.id)) first[o.id] = o.uv0_px;
@@ -127,4 +134,14 @@ TEST(StereoTrackerReal, SharedMicroSequenceEpipolarAndStaticTracks) {
             << r.common_rotation_deg << " deg, residual median " << quantile(r.residual_px, 0.5) << " px, p95 "
             << quantile(r.residual_px, 0.95) << " px, epipolar median " << quantile(r.epipolar_px, 0.5) << " px\n";
   EXPECT_LT(quantile(r.prediction_px, 0.5), 0.2);
+  // The landmark check runs on real images (pose trusted from the second
+  // frame on), its landmarks reproject within a fraction of a pixel, and it
+  // removes only a small share of the stereo observations (measured: 94
+  // frames, 0.07 px, 2.0 %).
+  EXPECT_GE(r.landmark_frames, 90);
+  EXPECT_LT(quantile(r.landmark_residual_px, 0.5), 0.2);
+  EXPECT_LT(double(r.landmark_rejected), 0.04 * r.stereo_total);
+  std::cout << "landmark check: " << r.landmark_frames << " frames, residual median "
+            << quantile(r.landmark_residual_px, 0.5) << " px, removed " << r.landmark_rejected << " of "
+            << r.stereo_total << " stereo observations\n";
 }

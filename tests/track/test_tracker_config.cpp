@@ -38,6 +38,12 @@ TEST(TrackerConfig, ReadsKeys) {
   EXPECT_DOUBLE_EQ(n.birth_max_drift_px, 0.8);
   EXPECT_TRUE(n.birth_align_correct);
   EXPECT_DOUBLE_EQ(n.stereo_new_min_zncc, 0.9);
+  const TrackerConfig l = TrackerConfig::fromYaml(ConfigNode::parse(
+      "landmark_check: false\nlandmark_gate_cam0_px: 3.5\nlandmark_gate_cam1_px: 2.5\nlandmark_min_count: 20\n"));
+  EXPECT_FALSE(l.landmark_check);
+  EXPECT_DOUBLE_EQ(l.landmark_gate_cam0_px, 3.5);
+  EXPECT_DOUBLE_EQ(l.landmark_gate_cam1_px, 2.5);
+  EXPECT_EQ(l.landmark_min_count, 20);
 }
 
 TEST(TrackerConfig, UnknownKeyIsAnErrorNamingIt) {
@@ -63,6 +69,13 @@ TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("zncc_noise_min_factor: -0.5\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("new_min_signal_share: 2\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("birth_max_drift_px: 0\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("landmark_gate_cam1_px: 0\n")), ConfigError);
+  try {
+    TrackerConfig::fromYaml(ConfigNode::parse("landmark_min_count: 2\n", "tracker.yaml"));
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("landmark_min_count"), std::string::npos) << e.what();
+  }
   TrackerConfig c;
   c.klt_window_px = 4;
   EXPECT_THROW(c.validate(), ConfigError);
