@@ -29,7 +29,7 @@
 namespace lmsckf::track {
 
 struct LandmarkCheckOptions {
-  double gate_cam0_px = 2.0;  ///< cam0 reprojection error above which a track is inconsistent
+  double gate_cam0_px = 1.0;  ///< cam0 reprojection error above which a track is inconsistent
   /// cam1 reprojection error along the epipolar line (the disparity error)
   /// above which the cam1 observation is inconsistent; the error across the
   /// line is the tracker's epipolar test.

@@ -93,7 +93,7 @@ struct TrackerConfig {
   /// estimated from all tracks; catches occlusion-boundary corners that pass
   /// every two-view test.
   bool landmark_check = true;
-  double landmark_gate_cam0_px = 2.0;  ///< larger cam0 reprojection error: the track ends
+  double landmark_gate_cam0_px = 1.0;  ///< larger cam0 reprojection error: the track ends
   /// larger cam1 reprojection error along the epipolar line (a disparity
   /// error): the cam1 observation is dropped
   double landmark_gate_cam1_px = 1.5;

@@ -44,7 +44,7 @@ require_stereo_for_new: true
 # Landmark check: each stereo track must stay one 3D point under a pose
 # estimated from all of them (catches occlusion-boundary corners)
 landmark_check: true
-landmark_gate_cam0_px: 2.0    # larger cam0 reprojection error: the track ends
+landmark_gate_cam0_px: 1.0    # larger cam0 reprojection error: the track ends
 landmark_gate_cam1_px: 1.5    # larger cam1 error along the epipolar line (disparity): its cam1 observation is dropped
 landmark_min_count: 12        # fewer landmarks in view: no test this frame
 

@@ -79,7 +79,8 @@ TEST(LandmarkCheck, ConsistentTracksPassAndThePoseIsAccurate) {
       rejected += !v.cam0_consistent + !v.cam1_consistent;
     }
   }
-  // 30 frames x 80 tracks x 2 cameras with 0.2 px noise: a 1.5 px gate is > 5 sigma.
+  // 30 frames x 80 tracks x 2 cameras with 0.2 px noise: gates of 1 px (cam0) and 1.5 px
+  // (cam1, one axis) are 5 and 7.5 sigma.
   EXPECT_LE(rejected, 2);
 }
 

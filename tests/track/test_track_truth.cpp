@@ -80,6 +80,17 @@ TEST(TrackerTruth, DifficultClipOutliersBelowOnePercentAndDarkEpisodeKeepsMatche
   EXPECT_LT(t_raw.share1(), 0.01) << t_raw.bad1 << " of " << t_raw.stereo;
   EXPECT_LT(t_enh.share0(), 0.01) << t_enh.bad0 << " of " << t_enh.obs;
   EXPECT_LT(t_enh.share1(), 0.01) << t_enh.bad1 << " of " << t_enh.stereo;
+  // Per track (a track is one 3D point): RMS reprojection error > 2 px.
+  for (const auto& [name, checker] :
+       {std::pair<const char*, const SynthTruthChecker&>{"raw", truth_raw}, {"enhanced", truth_enh}}) {
+    const lmsckf::track::TruthTrackSummary ts = checker.trackSummary();
+    std::printf("%s: %d tracks, RMS > 2 px %d (%.2f %%), some observation > 2 px %d (%.2f %%)\n", name, ts.tracks,
+                ts.rms_bad, 100.0 * ts.rms_bad / std::max(1, ts.tracks), ts.any_bad,
+                100.0 * ts.any_bad / std::max(1, ts.tracks));
+    ASSERT_GT(ts.tracks, 1000) << name;
+    EXPECT_LT(double(ts.rms_bad), 0.01 * ts.tracks) << name;
+    EXPECT_LE(ts.rms_bad, ts.any_bad) << name;
+  }
   // Dark episode: enhancement gives >= 3x the stereo matches, >= 30 per frame while light >= 0.05.
   EXPECT_GE(double(t_enh.dark_stereo), 3.0 * double(t_raw.dark_stereo))
       << t_enh.dark_stereo << " vs " << t_raw.dark_stereo;

@@ -251,6 +251,10 @@ int main(int argc, char** argv) {
           << "truth: checked against the first pixel's ray only (no surface choice at occlusion boundaries): cam0 "
           << r_bad0 << " off (" << pct(r_bad0, t_obs) << " %), cam1 " << r_bad1 << " off (" << pct(r_bad1, t_st)
           << " %)\n";
+      const lmsckf::track::TruthTrackSummary ts = truth->trackSummary();
+      std::cout << "truth: tracks with >= 2 checked observations: " << ts.tracks << ", RMS reprojection error > "
+                << truth_px << " px: " << ts.rms_bad << " (" << pct(ts.rms_bad, ts.tracks) << " %), some observation > "
+                << truth_px << " px: " << ts.any_bad << " (" << pct(ts.any_bad, ts.tracks) << " %)\n";
     }
 #endif
   } catch (const std::exception& e) {

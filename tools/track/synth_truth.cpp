@@ -122,12 +122,29 @@ TruthFrameStats SynthTruthChecker::check(const FeatureFrame& frame) {
       e1_now = uv_now ? (*uv_now - o.uv1_px).norm() : 1e9;
       if (e1_now > threshold_px_) ++s.bad_cam1_now;
     }
+    for (const double e : {e0, e1})
+      if (e >= 0.0) {
+        ++L.n_err;
+        L.sum_sq_err += e * e;
+        L.max_err = std::max(L.max_err, e);
+      }
     if (dump_)
       *dump_ << frame.t_ns << ',' << o.id << ',' << o.age << ',' << o.uv0_px.x() << ',' << o.uv0_px.y() << ','
              << (o.has_cam1 ? o.uv1_px.x() : -1.0) << ',' << (o.has_cam1 ? o.uv1_px.y() : -1.0) << ',' << e0 << ','
              << e1 << ',' << e1_now << ',' << int(occl) << ',' << e0_ray << ',' << e1_ray << '\n';
   }
   return s;
+}
+
+TruthTrackSummary SynthTruthChecker::trackSummary() const {
+  TruthTrackSummary t;
+  for (const auto& [id, l] : landmarks_) {
+    if (l.n_err < 2) continue;
+    ++t.tracks;
+    t.rms_bad += std::sqrt(l.sum_sq_err / l.n_err) > threshold_px_;
+    t.any_bad += l.max_err > threshold_px_;
+  }
+  return t;
 }
 
 }  // namespace lmsckf::track

@@ -50,6 +50,17 @@ struct TruthFrameStats {
   double light = 1.0;  ///< illumination factor of the frame
 };
 
+/// Per track over everything checked so far: a track is one 3D point, so it
+/// is inconsistent with the true geometry when its reprojection errors (cam0
+/// observations at age >= 2 and every cam1 match, as counted per frame) have
+/// an RMS above the threshold; `any_bad` is the stricter count of tracks with
+/// at least one observation above it.
+struct TruthTrackSummary {
+  int tracks = 0;   ///< tracks with at least two checked observations
+  int rms_bad = 0;  ///< RMS reprojection error > threshold
+  int any_bad = 0;  ///< some observation > threshold
+};
+
 class SynthTruthChecker {
  public:
   /// Pixels within this radius of a track's first pixel that ray-cast to a
@@ -63,6 +74,7 @@ class SynthTruthChecker {
   /// -1 = not checked; *_ray = against the first pixel's ray only).
   void dumpObservations(std::ostream* out) { dump_ = out; }
   const synth::SyntheticWorld& world() const { return *world_; }
+  TruthTrackSummary trackSummary() const;
   /// True when the scene depth around cam0 pixel uv at t_ns is discontinuous
   /// (ray casts at kOcclusionRadiusPx/2 and kOcclusionRadiusPx in 8
   /// directions): some sample's inverse depth is off the plane through the
@@ -78,6 +90,9 @@ class SynthTruthChecker {
     /// around the first pixel, with their running sums of squared errors.
     std::vector<Eigen::Vector3d> candidates;
     std::vector<double> sse;
+    // Errors of the observations checked so far (the per-track summary).
+    int n_err = 0;
+    double sum_sq_err = 0.0, max_err = 0.0;
   };
   std::unique_ptr<synth::SyntheticWorld> world_;
   double threshold_px_;
