@@ -24,6 +24,10 @@ double huberWeight(double r, double k) {
   return r <= k ? 1.0 : k / r;
 }
 
+bool finite(const LandmarkObservation& o) {
+  return o.xy0.allFinite() && std::isfinite(o.depth_m) && (!o.has_cam1 || o.xy1.allFinite());
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return -1.0;
   const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
@@ -73,6 +77,7 @@ int LandmarkCheck::estimatePose(const Eigen::Matrix3d& R_prior, double prior_sig
     g.segment<3>(3) += w_prior * r_rot;
     used = 0;
     for (const LandmarkObservation& o : observations) {
+      if (!finite(o)) continue;
       const auto it_l = landmarks_.find(o.id);
       if (it_l == landmarks_.end()) continue;
       const Eigen::Vector3d p_C = R_O_C_.transpose() * (it_l->second.p_O - p_O_C_);
@@ -121,13 +126,18 @@ LandmarkCheckResult LandmarkCheck::process(const Eigen::Matrix3d& R_Ccur_Cprev, 
   p_O_C_ = p_prev + v_O_;
   const double sigma = has_rotation_prior ? options_.rotation_prior_sigma_rad : options_.rotation_no_prior_sigma_rad;
   if (has_pose_) result.landmarks_used = estimatePose(R_pred, sigma, observations);
+  if (!R_O_C_.allFinite() || !p_O_C_.allFinite()) {  // never keep a poisoned pose: no test, fresh map
+    R_O_C_ = R_pred.allFinite() ? R_pred : Eigen::Matrix3d::Identity();
+    p_O_C_ = p_prev.allFinite() ? p_prev : Eigen::Vector3d::Zero();
+    result.landmarks_used = 0;
+  }
 
   // Residuals against the landmarks at the estimated pose.
   std::vector<double> r0_all;
   for (size_t i = 0; i < observations.size(); ++i) {
     const LandmarkObservation& o = observations[i];
     const auto it = landmarks_.find(o.id);
-    if (it == landmarks_.end()) continue;
+    if (it == landmarks_.end() || !finite(o)) continue;
     LandmarkVerdict& v = result.verdicts[i];
     const Eigen::Vector3d p_C = R_O_C_.transpose() * (it->second.p_O - p_O_C_);
     if (p_C.z() < kMinDepthM) {
@@ -187,7 +197,7 @@ LandmarkCheckResult LandmarkCheck::process(const Eigen::Matrix3d& R_Ccur_Cprev, 
     const auto it = landmarks_.find(o.id);
     const bool has = it != landmarks_.end();
     if (has && !v.cam0_consistent) continue;
-    const bool stereo_ok = o.has_cam1 && v.cam1_consistent && o.depth_m > kMinDepthM;
+    const bool stereo_ok = finite(o) && o.has_cam1 && v.cam1_consistent && o.depth_m > kMinDepthM;
     if (has) {
       Landmark l = it->second;
       if (stereo_ok) fuse(l, o, false);

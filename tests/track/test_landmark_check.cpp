@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "common/math.h"
@@ -172,4 +173,21 @@ TEST(LandmarkCheck, ForgetsTracksThatEnded) {
   EXPECT_EQ(check.landmarks(), 20u);
   check.reset();
   EXPECT_EQ(check.landmarks(), 0u);
+}
+
+TEST(LandmarkCheck, NonFiniteObservationsAreIgnoredNotFatal) {
+  Flight f(40);
+  LandmarkCheck check = makeCheck(f);
+  for (int k = 0; k <= 6; ++k) {
+    std::vector<LandmarkObservation> obs = f.frame(k);
+    obs[3].xy0.x() = std::numeric_limits<double>::quiet_NaN();
+    obs[4].xy1.y() = std::numeric_limits<double>::infinity();
+    obs[5].depth_m = std::numeric_limits<double>::quiet_NaN();
+    const LandmarkCheckResult r = check.process(k ? f.gyro(k) : Eigen::Matrix3d::Identity(), k > 0, obs);
+    if (k == 0) continue;
+    ASSERT_TRUE(r.pose_trusted) << "frame " << k;
+    EXPECT_LT(r.median_residual_px, 0.4);
+    EXPECT_FALSE(r.verdicts[3].checked);
+    EXPECT_TRUE(r.verdicts[3].cam0_consistent && r.verdicts[3].cam1_consistent);
+  }
 }
