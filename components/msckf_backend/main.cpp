@@ -94,6 +94,8 @@ int run(int argc, char** argv) {
 
   std::thread worker([&] {
     uint64_t forced = 0, odometry = 0;
+    int last_divergences = 0;
+    bool last_initialized = false;
     for (;;) {
       Inputs::Event ev;
       if (!ldds::waitForEvent(inputs, m, cv, stop, ev)) return;
@@ -120,6 +122,18 @@ int run(int argc, char** argv) {
       out_ack.write(ack);
       forced += ev.forced ? 1 : 0;
       const auto st = estimator.status();
+      // Say it when the filter diverges or (re)initializes: a user watching the log should not have to
+      // poll the status topic to learn why odometry stopped.
+      if (st.divergences != last_divergences) {
+        std::cerr << "msckf_backend: divergence " << st.divergences << " at t_ns=" << ev.t_ns << ": "
+                  << st.last_divergence << "\n";
+        last_divergences = st.divergences;
+      }
+      if (st.initialized != last_initialized) {
+        std::cerr << "msckf_backend: " << (st.initialized ? "initialized" : "not initialized") << " at t_ns=" << ev.t_ns
+                  << " (" << st.message << ")\n";
+        last_initialized = st.initialized;
+      }
       status.setState(st.divergences > 0 && !st.initialized ? "diverged" : st.initialized ? "running" : "initializing");
       status.setDetail("message", st.message);
       status.setDetail("frames", std::to_string(st.frames));
