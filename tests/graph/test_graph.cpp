@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -134,16 +135,21 @@ TEST_F(Graph, TrackerAndBackendKeepGoingWhenTheEnhancerStopsAndRestarts) {
                                                cv.notify_all();
                                              });
   startComponents();
-  // Real time, looped so that the run outlasts the restart.
+  // Real time, looped so that the run outlasts the restart: the test ends as soon as the poses after
+  // the restart arrive, so a long replay costs nothing. Odometry resumes 1.5-5 s after the restart
+  // (discovery of the new enhancer; measured by replicating this graph by hand: the backend got
+  // every frame the restarted enhancer sent, no divergence); with 4 loops (12 s) the replay sometimes
+  // ended before that, about one run in ten.
   children_.push_back(
       spawn("lmsckf_replay",
-            {"--domain", domain_, "--transport", "shm", "--dataset", clip_, "--rate", "realtime", "--loop", "4",
+            {"--domain", domain_, "--transport", "shm", "--dataset", clip_, "--rate", "realtime", "--loop", "12",
              "--wait-for", "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend", "--no-progress"},
             (dir_ / "replay.log").string()));
   auto waitPoses = [&](size_t n, std::chrono::seconds t) {
     std::unique_lock<std::mutex> lock(m);
     return cv.wait_for(lock, t, [&] { return poses >= n; });
   };
+  const auto t_start = std::chrono::steady_clock::now();
   ASSERT_TRUE(waitPoses(5, 60s)) << "no odometry before the restart; backend log:\n"
                                  << slurp((dir_ / "msckf_backend.log").string());
   // Stop the enhancer (it is children_[0]) and start it again.
@@ -154,9 +160,14 @@ TEST_F(Graph, TrackerAndBackendKeepGoingWhenTheEnhancerStopsAndRestarts) {
     std::lock_guard<std::mutex> lock(m);
     before = poses;
   }
+  const auto t_restart = std::chrono::steady_clock::now();
   children_[0] = spawn("lmsckf_stereo_enhancer", common("stereo_enhancer"), (dir_ / "stereo_enhancer2.log").string());
   ASSERT_TRUE(waitPoses(before + 5, 60s)) << "no odometry after the enhancer restart; tracker log:\n"
-                                          << slurp((dir_ / "feature_tracker.log").string());
+                                          << slurp((dir_ / "feature_tracker.log").string()) << "\nreplay log:\n"
+                                          << slurp((dir_ / "replay.log").string());
+  const auto s = [](auto d) { return std::chrono::duration<double>(d).count(); };
+  std::printf("first 5 poses after %.1f s, 5 more %.1f s after the restart\n", s(t_restart - t_start),
+              s(std::chrono::steady_clock::now() - t_restart));
   // Tracker and backend survived the gap.
   for (size_t i = 1; i < 4; ++i) EXPECT_EQ(waitpid(children_[i].pid, nullptr, WNOHANG), 0) << children_[i].name;
 }
