@@ -1,5 +1,5 @@
 #pragma once
-// Small Lie-group helpers shared by every estimator.
+// Small Lie-group and projection helpers shared by every estimator.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -24,6 +24,13 @@ inline Eigen::Matrix3d expSO3(const Eigen::Vector3d& phi) {
 inline Eigen::Vector3d logSO3(const Eigen::Matrix3d& R) {
   const Eigen::AngleAxisd aa(R);
   return aa.angle() * aa.axis();
+}
+
+/// d pi(p) / d p of the normalized pinhole projection pi(p) = (x/z, y/z).
+inline Eigen::Matrix<double, 2, 3> projectionJacobian(const Eigen::Vector3d& p) {
+  Eigen::Matrix<double, 2, 3> J;
+  J << 1.0 / p.z(), 0.0, -p.x() / (p.z() * p.z()), 0.0, 1.0 / p.z(), -p.y() / (p.z() * p.z());
+  return J;
 }
 
 /// Symmetrize a covariance in place (guards against round-off asymmetry).

@@ -18,23 +18,18 @@ bool observationJacobian(const CamState& c, const Eigen::Isometry3d& T_C1_C0, co
   const Eigen::Vector3d p_C1 = R_C1_C0 * p_C0 + T_C1_C0.translation();
   if (p_C0.z() <= 1e-6 || (z.has_cam1 && p_C1.z() <= 1e-6)) return false;
 
-  auto dproj = [](const Eigen::Vector3d& p) {
-    Eigen::Matrix<double, 2, 3> J;
-    J << 1.0 / p.z(), 0.0, -p.x() / (p.z() * p.z()), 0.0, 1.0 / p.z(), -p.y() / (p.z() * p.z());
-    return J;
-  };
   // R_C0_G = (I - [dth]x) R_hat: d p_C0 = [p_C0]x dth - R_C0_G dp_C0 + R_C0_G dp_G; p_C1 = R_C1_C0 p_C0 + t.
   Eigen::Matrix<double, 3, 6> dpc0_dx;
   dpc0_dx << skew(p_C0), -R_C0_G;
   H_x.resize(m, 6);
   H_f.resize(m, 3);
   r.resize(m);
-  const Eigen::Matrix<double, 2, 3> J0 = dproj(p_C0);
+  const Eigen::Matrix<double, 2, 3> J0 = projectionJacobian(p_C0);
   H_x.topRows<2>() = J0 * dpc0_dx;
   H_f.topRows<2>() = J0 * R_C0_G;
   r.head<2>() = z.xy0 - p_C0.head<2>() / p_C0.z();
   if (z.has_cam1) {
-    const Eigen::Matrix<double, 2, 3> J1 = dproj(p_C1) * R_C1_C0;
+    const Eigen::Matrix<double, 2, 3> J1 = projectionJacobian(p_C1) * R_C1_C0;
     H_x.bottomRows<2>() = J1 * dpc0_dx;
     H_f.bottomRows<2>() = J1 * R_C0_G;
     r.tail<2>() = z.xy1 - p_C1.head<2>() / p_C1.z();

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/math.h"
+#include "track/median.h"
 
 namespace lmsckf::track {
 
@@ -12,27 +13,12 @@ namespace {
 
 constexpr double kMinDepthM = 0.05;
 
-/// d pi(p) / d p for pi(p) = (x/z, y/z).
-Eigen::Matrix<double, 2, 3> projectionJacobian(const Eigen::Vector3d& p) {
-  const double iz = 1.0 / p.z();
-  Eigen::Matrix<double, 2, 3> J;
-  J << iz, 0.0, -p.x() * iz * iz, 0.0, iz, -p.y() * iz * iz;
-  return J;
-}
-
 double huberWeight(double r, double k) {
   return r <= k ? 1.0 : k / r;
 }
 
 bool finite(const LandmarkObservation& o) {
   return o.xy0.allFinite() && std::isfinite(o.depth_m) && (!o.has_cam1 || o.xy1.allFinite());
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return -1.0;
-  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 }  // namespace

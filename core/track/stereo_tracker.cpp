@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "track/grid_detector.h"
 #include "track/image_noise.h"
+#include "track/median.h"
 #include "track/patch_ncc.h"
 #include "track/stereo_geometry.h"
 #include "track/two_point_ransac.h"
@@ -22,13 +23,6 @@ double msSince(std::chrono::steady_clock::time_point& t) {
   const double ms = std::chrono::duration<double, std::milli>(now - t).count();
   t = now;
   return ms;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return -1.0;
-  const auto mid = v.begin() + long(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 Eigen::Vector2d toEigen(const cv::Point2f& p) {

@@ -62,6 +62,17 @@ struct RotationScene {
   }
 };
 
+/// One frame whose right image is an unrelated texture: every stereo match is
+/// false; new features are kept without one, so the stereo tests alone decide.
+TrackerStats statsWithUnrelatedRightImage(const RotationScene& sc, TrackerConfig cfg) {
+  cfg.require_stereo_for_new = false;
+  StereoTracker tracker(sc.calib, cfg);
+  StereoImages s = sc.frame(0);
+  s.cam1 = test::proceduralTexture(752, 480, 99);
+  tracker.track(s);
+  return tracker.lastStats();
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 1e9;
   std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
@@ -236,17 +247,12 @@ TEST(StereoTrackerSynthetic, LightRampIsGainCompensated) {
 // epipolar band is not the left patch; the ZNCC test rejects it.
 TEST(StereoTrackerSynthetic, StereoZnccRejectsUnrelatedRightImage) {
   const RotationScene sc;
-  const cv::Mat other = test::proceduralTexture(752, 480, 99);
   auto count = [&](double min_zncc, int& rejected) {
     TrackerConfig cfg;
     cfg.stereo_min_zncc = min_zncc;
-    cfg.require_stereo_for_new = false;
-    StereoTracker tracker(sc.calib, cfg);
-    StereoImages s = sc.frame(0);
-    s.cam1 = other;
-    tracker.track(s);
-    rejected = tracker.lastStats().rejected_zncc_stereo;
-    return tracker.lastStats().stereo_matched;
+    const TrackerStats st = statsWithUnrelatedRightImage(sc, cfg);
+    rejected = st.rejected_zncc_stereo;
+    return st.stereo_matched;
   };
   int rej_on = 0, rej_off = 0;
   const int on = count(0.9, rej_on), off = count(0.0, rej_off);
@@ -291,17 +297,11 @@ TEST(StereoTrackerSynthetic, NoisyCornersAreNotBorn) {
 // do not return to their corners.
 TEST(StereoTrackerSynthetic, LeftRightCheckRejectsUnrelatedRightImage) {
   const RotationScene sc;
-  const cv::Mat other = test::proceduralTexture(752, 480, 99);
   auto count = [&](double lr_px) {
     TrackerConfig cfg;
     cfg.stereo_min_zncc = 0.0;
     cfg.stereo_new_lr_check_px = lr_px;
-    cfg.require_stereo_for_new = false;
-    StereoTracker tracker(sc.calib, cfg);
-    StereoImages s = sc.frame(0);
-    s.cam1 = other;
-    tracker.track(s);
-    return tracker.lastStats().stereo_matched;
+    return statsWithUnrelatedRightImage(sc, cfg).stereo_matched;
   };
   const int off = count(0.0), on = count(0.5);
   EXPECT_GT(off, 5);
