@@ -8,7 +8,7 @@
 
 #include "common/error.h"
 #include "track/grid_detector.h"
-#include "track/image_noise.h"
+#include "common/image_noise.h"
 #include "track/median.h"
 #include "track/patch_ncc.h"
 #include "track/stereo_geometry.h"

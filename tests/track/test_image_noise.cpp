@@ -3,9 +3,9 @@
 #include <opencv2/core.hpp>
 
 #include "synthetic_rig.h"
-#include "track/image_noise.h"
+#include "common/image_noise.h"
 
-using lmsckf::track::noiseSigmaGrey;
+using lmsckf::noiseSigmaGrey;
 
 namespace {
 cv::Mat withNoise(const cv::Mat& img, double sigma, uint64_t seed) {

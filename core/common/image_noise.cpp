@@ -1,11 +1,11 @@
-#include "track/image_noise.h"
+#include "common/image_noise.h"
 
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdlib>
 
-namespace lmsckf::track {
+namespace lmsckf {
 
 double noiseSigmaGrey(const cv::Mat& img, int step) {
   CV_Assert(img.type() == CV_8UC1);
@@ -37,4 +37,4 @@ double noiseSigmaGrey(const cv::Mat& img, int step) {
   return med / (0.6745 * 6.0);
 }
 
-}  // namespace lmsckf::track
+}  // namespace lmsckf
