@@ -16,12 +16,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 
-tools/install_deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DLMSCKF_UNITS= > build.configure.log 2>&1 || {
-  cat build.configure.log
-  exit 1
-}
-cmake --build build -j2
+tools/build.sh
 
 out=out/demo
 clip=$out/clip_${duration}s
