@@ -13,14 +13,20 @@
 //    along gravity is unobservable while the IMU keeps its orientation.
 //  * zero-rate update: while the detector says "at rest", the gyro reading
 //    itself is b_g + noise and measures all three components.
+//
+// The filter arithmetic of the two forms (GyroBiasConfig::mode) lives in
+// AttitudeBiasFilter's two implementations; this class owns the sample
+// validation, the gap handling, the gates and the rest detector.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 
-#include "bias/attitude_kinematics.h"
+#include "bias/attitude_bias_filter.h"
 #include "bias/gyro_bias_config.h"
 #include "bias/motion_window.h"
+#include "bias/rest_detector.h"
 #include "common/gyro_bias_estimate.h"
 #include "common/jpl_quaternion.h"
 #include "common/types.h"
@@ -75,6 +81,11 @@ class GyroBiasCorrector {
  public:
   explicit GyroBiasCorrector(const GyroBiasConfig& config = GyroBiasConfig{},
                              const ImuCalibration& imu = ImuCalibration{});
+  GyroBiasCorrector(const GyroBiasCorrector& o);
+  GyroBiasCorrector& operator=(const GyroBiasCorrector& o);
+  GyroBiasCorrector(GyroBiasCorrector&&) = default;
+  GyroBiasCorrector& operator=(GyroBiasCorrector&&) = default;
+  ~GyroBiasCorrector();
 
   /// Processes one sample. Never throws on bad samples: they are dropped,
   /// counted, and lastWarning() says why (the caller logs it).
@@ -88,46 +99,41 @@ class GyroBiasCorrector {
   ObservabilityReport observability() const;
   bool initialized() const { return initialized_; }
   /// Filter attitude q_I_G (world-to-IMU; yaw is arbitrary/unobserved).
-  JplQuaternion attitude_I_G() const { return JplQuaternion(q_); }
+  JplQuaternion attitude_I_G() const { return JplQuaternion(filter_->attitude()); }
   bool lastWasStatic() const { return last_static_; }
   bool lastWasGravityUpdate() const { return last_gravity_; }
   const std::string& lastWarning() const { return last_warning_; }
   const GyroBiasConfig& config() const { return cfg_; }
   /// Bias covariance (3x3), (rad/s)^2.
-  Eigen::Matrix3d biasCovariance() const;
+  Eigen::Matrix3d biasCovariance() const { return filter_->biasCovariance(); }
 
  private:
-  void initialize(const ImuSample& s, const Eigen::Vector3d& acc_for_tilt);
-  void restartAttitude(const Eigen::Vector3d& acc_for_tilt, double gap_s);
-  void propagate(const Eigen::Vector3d& gyro_radps, double dt_s);
-  void gravityUpdate(const Eigen::Vector3d& acc_mps2, double sigma_mps2);
-  void staticUpdate(const Eigen::Vector3d& gyro_radps, const Eigen::Vector3d& sigma_radps);
-  void afterStep();
+  /// Drops a non-finite or out-of-order sample (counted, lastWarning set); false when dropped.
+  bool validate(const ImuSample& s, SampleResult& dropped);
+  void initialize(const ImuSample& s);
+  /// dt > max_gap_s: no integration across the gap, attitude restarted from the accelerometer.
+  void restartAfterGap(const ImuSample& s, double gap_s);
+  /// One accepted sample: propagation, zero-rate detection and update, gated gravity update.
+  void step(const ImuSample& s, double dt_s);
+  void zeroRateStep(const ImuSample& s, const MotionStats& st);
+  void gravityStep(const ImuSample& s, const MotionStats& st);
   bool rateAgreesWithBias(const MotionStats& st) const;
-  void refreshEstimate(int64_t t_ns);
+  void finishSample(const ImuSample& s);
 
   GyroBiasConfig cfg_;
-  double sigma_g_density_;   ///< rad/s/sqrt(Hz), scaled
   double sigma_bw_density_;  ///< rad/s^2/sqrt(Hz), scaled
   double nominal_dt_s_;
   MotionWindow window_;
+  RestDetector rest_;
+  std::unique_ptr<AttitudeBiasFilter> filter_;  ///< the form of cfg_.mode; never null
 
   bool initialized_ = false;
   int64_t last_t_ns_ = 0;
   Eigen::Vector3d last_gyro_radps_ = Eigen::Vector3d::Zero();
-  Eigen::Vector4d q_ = Eigen::Vector4d(0, 0, 0, 1);  ///< q_I_G, JPL [x y z w]
-  Eigen::Vector3d b_ = Eigen::Vector3d::Zero();
-  Matrix7d P7_ = Matrix7d::Zero();  ///< paper mode: [q (4), b (3)]
-  Matrix6d P6_ = Matrix6d::Zero();  ///< error-state mode: [dtheta (3), db (3)]
 
   GyroBiasEstimate estimate_;
   GyroBiasCounters counters_;
   bool last_static_ = false;
-  // Rest phase: the gravity direction when it began. A slow steady rotation
-  // passes the window tests; its tilt keeps growing against this anchor.
-  bool in_rest_ = false;
-  bool rest_blocked_ = false;  ///< anchor violated: no rest until motion is seen
-  Eigen::Vector3d rest_anchor_acc_ = Eigen::Vector3d::Zero();
   bool last_gravity_ = false;
   std::string last_warning_;
 };
