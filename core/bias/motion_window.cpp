@@ -8,12 +8,11 @@ namespace lmsckf::bias {
 MotionWindow::MotionWindow(std::size_t static_n, std::size_t lowpass_n, double nominal_dt_s)
     : static_n_(std::max<std::size_t>(static_n, 2)),
       lowpass_n_(std::max<std::size_t>(lowpass_n, 1)),
-      nominal_dt_s_(nominal_dt_s) {}
+      nominal_dt_s_(nominal_dt_s),
+      samples_(std::max(static_n_, 2 * lowpass_n_)) {}
 
 void MotionWindow::push(const ImuSample& s) {
-  samples_.push_back(s);
-  const std::size_t keep = std::max(static_n_, 2 * lowpass_n_);
-  while (samples_.size() > keep) samples_.pop_front();
+  samples_.add(s);
 
   const std::size_t n_all = samples_.size();
   MotionStats st;

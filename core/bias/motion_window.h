@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
-#include <deque>
 
+#include "common/imu_buffer.h"
 #include "common/types.h"
 
 namespace lmsckf::bias {
@@ -27,6 +27,7 @@ class MotionWindow {
  public:
   /// `static_n` samples for the detector, `lowpass_n` for the gate signals.
   MotionWindow(std::size_t static_n, std::size_t lowpass_n, double nominal_dt_s);
+  /// Adds a sample (newer than the last one: the corrector validates order) and recomputes the statistics.
   void push(const ImuSample& s);
   void clear() { samples_.clear(); }
   std::size_t staticSize() const { return static_n_; }
@@ -35,7 +36,7 @@ class MotionWindow {
  private:
   std::size_t static_n_, lowpass_n_;
   double nominal_dt_s_;
-  std::deque<ImuSample> samples_;
+  ImuBuffer samples_;  ///< the last max(static_n, 2 lowpass_n) samples
   MotionStats stats_;
 };
 

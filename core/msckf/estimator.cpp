@@ -8,7 +8,6 @@
 #include "common/math.h"
 #include "msckf/augmentation.h"
 #include "msckf/initialization.h"
-#include "msckf/update.h"
 
 namespace lmsckf::msckf {
 
@@ -18,41 +17,19 @@ bool finite(const ImuSample& s) {
   return s.gyro_radps.allFinite() && s.acc_mps2.allFinite();
 }
 
-// The measurement at t from a time-ordered buffer: interpolated between its
-// neighbours, held constant beyond the ends.
-ImuSample sampleAt(const std::deque<ImuSample>& buf, int64_t t_ns) {
-  ImuSample out;
-  out.t_ns = t_ns;
-  if (buf.empty()) return out;
-  auto it = std::upper_bound(buf.begin(), buf.end(), t_ns, [](int64_t t, const ImuSample& s) { return t < s.t_ns; });
-  if (it == buf.begin()) {
-    out = buf.front();
-  } else if (it == buf.end()) {
-    out = buf.back();
-  } else {
-    return interpolateImu(*std::prev(it), *it, t_ns);
-  }
-  out.t_ns = t_ns;
-  return out;
+double focalLength(const StereoCalibration& c) {
+  return c.cam0.model.fu() > 0.0 ? c.cam0.model.fu() : 458.0;
 }
-
 }  // namespace
 
 Estimator::Estimator(const StereoCalibration& calibration, const MsckfConfig& config)
     : calib_(calibration),
       config_(config),
       noise_(imuNoiseFrom(calibration.imu, config)),
-      chi2_(config.chi2_confidence),
+      g_G_(gravityVector(config.gravity_mps2)),
+      visual_(config, calibration.T_C1_C0(), focalLength(calibration)),
+      gyro_bias_(config),
       health_(config) {
-  const double fu = calib_.cam0.model.fu() > 0.0 ? calib_.cam0.model.fu() : 458.0;
-  ctx_.T_C1_C0 = calib_.T_C1_C0();
-  ctx_.sigma2 = std::pow(config_.pixel_noise_px / fu, 2);
-  ctx_.g_G = gravityVector(config_.gravity_mps2);
-  ctx_.triangulation.max_reproj_norm = config_.triangulation_max_reproj_px / fu;
-  ctx_.triangulation.min_parallax = config_.triangulation_min_parallax;
-  ctx_.triangulation.min_depth_m = config_.triangulation_min_depth_m;
-  ctx_.triangulation.max_depth_m = config_.triangulation_max_depth_m;
-  ctx_.triangulation.max_iterations = config_.triangulation_max_iterations;
   const Eigen::Isometry3d T_C0_I = calib_.T_C0_I();
   extrinsics_.q_C0_I = JplQuaternion::fromRotationMatrix(T_C0_I.linear());
   extrinsics_.p_I_C0 = -T_C0_I.linear().transpose() * T_C0_I.translation();
@@ -78,12 +55,11 @@ void Estimator::addImu(const ImuSample& s) {
   have_imu_ = true;
   last_imu_t_ns_ = s.t_ns;
   ++status_.imu_samples;
-  history_imu_.push_back(s);
-  const int64_t keep_ns = toNanoseconds(config_.still_window_s + 0.2);
-  while (!history_imu_.empty() && history_imu_.front().t_ns < s.t_ns - keep_ns) history_imu_.pop_front();
+  history_imu_.add(s);
+  history_imu_.dropBefore(s.t_ns - toNanoseconds(config_.still_window_s + 0.2));
   if (!initialized_) return;
-  pending_imu_.push_back(s);
-  integrateNominal(rate_state_, rate_prev_, s, ctx_.g_G);
+  pending_imu_.add(s);
+  integrateNominal(rate_state_, rate_prev_, s, g_G_);
   rate_prev_ = s;
 }
 
@@ -109,16 +85,15 @@ bool Estimator::propagateTo(int64_t t_ns) {
   // once per frame with the product of the transition matrices.
   Matrix21d Phi_total = Matrix21d::Identity();
   while (!pending_imu_.empty() && pending_imu_.front().t_ns <= t_ns) {
-    Phi_total =
-        propagateImuBlock(x_, prev_imu_, pending_imu_.front(), noise_, ctx_.g_G, config_.observability_constraint) *
-        Phi_total;
+    Phi_total = propagateImuBlock(x_, prev_imu_, pending_imu_.front(), noise_, g_G_, config_.observability_constraint) *
+                Phi_total;
     prev_imu_ = pending_imu_.front();
-    pending_imu_.pop_front();
+    pending_imu_.popFront();
   }
   if (prev_imu_.t_ns < t_ns) {
     ImuSample end = pending_imu_.empty() ? prev_imu_ : interpolateImu(prev_imu_, pending_imu_.front(), t_ns);
     end.t_ns = t_ns;
-    Phi_total = propagateImuBlock(x_, prev_imu_, end, noise_, ctx_.g_G, config_.observability_constraint) * Phi_total;
+    Phi_total = propagateImuBlock(x_, prev_imu_, end, noise_, g_G_, config_.observability_constraint) * Phi_total;
     prev_imu_ = end;
   }
   applyToCrossCovariance(x_, Phi_total);
@@ -133,11 +108,11 @@ void Estimator::startFilter(const ImuState& imu_in, const Eigen::MatrixXd& P) {
   x_ = FilterState();
   x_.imu = imu;
   x_.P = P;
-  features_.clear();
-  prev_imu_ = sampleAt(history_imu_, imu.t_ns);
+  visual_.reset();
+  prev_imu_ = history_imu_.sampleAt(imu.t_ns);
   pending_imu_.clear();
   for (const ImuSample& s : history_imu_)
-    if (s.t_ns > imu.t_ns) pending_imu_.push_back(s);
+    if (s.t_ns > imu.t_ns) pending_imu_.add(s);
   initialized_ = true;
   health_.reset();
   status_.initialized = true;
@@ -169,7 +144,7 @@ void Estimator::tryInitialize(int64_t t_ns) {
   Eigen::MatrixXd P;
   staticInitialState(rep, t_ns, config_, extrinsics_, bias, imu, P);
   startFilter(imu, P);
-  if (bias) bias_used_t_ns_ = bias->t_ns;
+  if (bias) gyro_bias_.markUsed(bias->t_ns);
   std::ostringstream os;
   os << "initialized (static, acc std " << rep.acc_std_mps2 << " m/s^2, gyro std " << rep.gyro_std_radps
      << " rad/s, gyro bias from " << (bias ? "the corrector" : "the still window") << ")";
@@ -193,7 +168,7 @@ void Estimator::onlineReset(const std::string& reason) {
     initialized_ = false;
     status_.initialized = false;
     x_ = FilterState();
-    features_.clear();
+    visual_.reset();
     pending_imu_.clear();
     status_.message = "reset after divergence (" + reason + "): waiting for a still window";
     return;
@@ -214,7 +189,7 @@ void Estimator::onlineReset(const std::string& reason) {
   const int64_t keep_t = r.t_ns;
   // startFilter rebuilds pending samples from the history: keep those newer than the state.
   startFilter(r, P);
-  prev_imu_ = sampleAt(history_imu_, keep_t);
+  prev_imu_ = history_imu_.sampleAt(keep_t);
   status_.message = "online reset after divergence: " + reason;
 }
 
@@ -222,7 +197,7 @@ void Estimator::resetImuRateState() {
   rate_state_ = x_.imu;
   rate_prev_ = prev_imu_;
   for (const ImuSample& s : pending_imu_) {
-    integrateNominal(rate_state_, rate_prev_, s, ctx_.g_G);
+    integrateNominal(rate_state_, rate_prev_, s, g_G_);
     rate_prev_ = s;
   }
 }
@@ -249,47 +224,14 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
   last_frame_t_ns_ = t;
   ++status_.frames;
 
-  // Continuous gyro-bias pseudo-measurement z = b_g + n, n ~ N(0, s * C).
-  if (config_.gyro_bias_fusion == GyroBiasFusion::kContinuous && bias_ && bias_->valid &&
-      bias_->t_ns != bias_used_t_ns_) {
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3, x_.dim());
-    H.block<3, 3>(0, kBg).setIdentity();
-    linearUpdate(x_, H, bias_->bias_radps - x_.imu.b_g, config_.gyro_bias_cov_scale * bias_->covariance_radps2);
-    bias_used_t_ns_ = bias_->t_ns;
-  }
-
   augmentState(x_, t);
-  std::vector<uint64_t> ids;
-  ids.reserve(frame.features.size());
-  int tracked = 0, bad = 0;
-  for (const FeatureObservation& o : frame.features) {
-    if (!o.xy0_norm.allFinite() || (o.has_cam1 && !o.xy1_norm.allFinite())) {
-      ++bad;
-      continue;
-    }
-    StereoObservation z;
-    z.xy0 = o.xy0_norm;
-    z.has_cam1 = o.has_cam1;
-    z.xy1 = o.xy1_norm;
-    auto it = features_.find(o.id);
-    if (it != features_.end()) {
-      ++tracked;
-    } else {
-      it = features_.emplace(o.id, Feature()).first;
-      it->second.id = o.id;
-    }
-    it->second.observations[t] = z;
-    ids.push_back(o.id);
-  }
-  if (bad > 0)
-    rejectInput("features: " + std::to_string(bad) + " non-finite observations dropped at t_ns=" + std::to_string(t));
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  const double tracking_rate = ids.empty() ? 0.0 : static_cast<double>(tracked) / static_cast<double>(ids.size());
+  const FrameTracks tracks = visual_.addObservations(frame);
+  if (tracks.dropped > 0)
+    rejectInput("features: " + std::to_string(tracks.dropped) +
+                " non-finite observations dropped at t_ns=" + std::to_string(t));
 
-  ctx_.config = &config_;
-  ctx_.chi2 = &chi2_;
-  const UpdateStats stats = updateWindow(x_, features_, ids, tracking_rate, ctx_);
+  gyro_bias_.update(x_, bias_);
+  const UpdateStats stats = visual_.update(x_, tracks);
   status_.last_update = stats;
   status_.total_features_used += static_cast<uint64_t>(stats.used);
   status_.total_chi2_rejects += static_cast<uint64_t>(stats.chi2_rejected);
@@ -303,7 +245,7 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
     if (!initialized_) return std::nullopt;
   }
   status_.window_size = static_cast<int>(x_.clones.size());
-  status_.map_features = static_cast<int>(features_.size());
+  status_.map_features = static_cast<int>(visual_.features().size());
   resetImuRateState();
   OdometryEstimate out = toOdometry(x_.imu, prev_imu_);
 

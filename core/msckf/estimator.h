@@ -4,18 +4,19 @@
 // (addFeatures) and an IMU-rate propagated pose (imuRatePose).
 // Deterministic: no threads, no randomness. Bad input (NaN, time going
 // backwards) is rejected and reported in status(); nothing throws at run time.
-#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "common/feature_frame.h"
 #include "common/gyro_bias_estimate.h"
+#include "common/imu_buffer.h"
 #include "common/odometry.h"
 #include "common/types.h"
 #include "dataset/calibration.h"
 #include "msckf/chi2.h"
 #include "msckf/feature.h"
+#include "msckf/gyro_bias_updater.h"
 #include "msckf/health.h"
 #include "msckf/msckf_config.h"
 #include "msckf/propagation.h"
@@ -68,7 +69,7 @@ class Estimator {
 
   const FilterState& filterState() const { return x_; }
   const MsckfConfig& config() const { return config_; }
-  Eigen::Isometry3d T_C1_C0() const { return ctx_.T_C1_C0; }
+  Eigen::Isometry3d T_C1_C0() const { return visual_.T_C1_C0(); }
 
  private:
   bool rejectInput(const std::string& what);
@@ -82,25 +83,24 @@ class Estimator {
   StereoCalibration calib_;
   MsckfConfig config_;
   ImuNoise noise_;
-  Chi2Table chi2_;
-  UpdateContext ctx_;
+  Eigen::Vector3d g_G_;
+  VisualUpdater visual_;  ///< owns the feature tracks
+  GyroBiasUpdater gyro_bias_;
   HealthMonitor health_;
   ImuState extrinsics_;  ///< calibration's q_C0_I, p_I_C0
   Eigen::Isometry3d T_B_I_ = Eigen::Isometry3d::Identity();
 
   FilterState x_;
-  FeatureMap features_;
   bool initialized_ = false;
-  std::deque<ImuSample> pending_imu_;  ///< samples newer than the filter time
-  std::deque<ImuSample> history_imu_;  ///< the last still_window_s (still detector, resets)
-  ImuSample prev_imu_;                 ///< measurement at the filter time
-  ImuState rate_state_;                ///< IMU-rate propagated copy
+  ImuBuffer pending_imu_;  ///< samples newer than the filter time
+  ImuBuffer history_imu_;  ///< the last still_window_s (still detector, resets)
+  ImuSample prev_imu_;     ///< measurement at the filter time
+  ImuState rate_state_;    ///< IMU-rate propagated copy
   ImuSample rate_prev_;
   int64_t last_imu_t_ns_ = 0;
   int64_t last_frame_t_ns_ = 0;
   bool have_imu_ = false, have_frame_ = false;
   std::optional<GyroBiasEstimate> bias_;  ///< latest valid corrector estimate
-  int64_t bias_used_t_ns_ = -1;
   double total_ms_ = 0.0;
   EstimatorStatus status_;
 };

@@ -6,7 +6,7 @@
 
 namespace lmsckf::msckf {
 
-StillnessReport detectStill(const std::deque<ImuSample>& imu, int64_t t_end_ns, const MsckfConfig& config) {
+StillnessReport detectStill(const ImuBuffer& imu, int64_t t_end_ns, const MsckfConfig& config) {
   StillnessReport rep;
   const int64_t window_ns = toNanoseconds(config.still_window_s);
   const int64_t t_begin = t_end_ns - window_ns;

@@ -3,11 +3,11 @@
 // and gyro spread (not "the first N samples"), then gravity gives roll and
 // pitch (yaw = 0 defines the world frame), the mean gyro (or the bias
 // corrector's estimate) the gyro bias, velocity = 0.
-#include <deque>
 #include <optional>
 #include <string>
 
 #include "common/gyro_bias_estimate.h"
+#include "common/imu_buffer.h"
 #include "common/types.h"
 #include "msckf/msckf_config.h"
 #include "msckf/state.h"
@@ -26,7 +26,7 @@ struct StillnessReport {
 };
 
 /// Looks at the samples in (t_end - still_window_s, t_end].
-StillnessReport detectStill(const std::deque<ImuSample>& imu, int64_t t_end_ns, const MsckfConfig& config);
+StillnessReport detectStill(const ImuBuffer& imu, int64_t t_end_ns, const MsckfConfig& config);
 
 /// The yaw-free orientation whose gravity matches the mean specific force:
 /// R_I_G e_z = a / |a| (the accelerometer measures -g, i.e. "up"), and the

@@ -14,6 +14,18 @@ std::string toString(GyroBiasFusion mode) {
   return "off";
 }
 
+TriangulationConfig TriangulationConfig::fromYaml(const ConfigNode& n) {
+  TriangulationConfig c;
+  n.readInRange("max_reproj_px", c.max_reproj_px, 0.1, 100.0);
+  n.readInRange("min_parallax", c.min_parallax, 0.0, 1.0);
+  n.readInRange("min_depth_m", c.min_depth_m, 0.01, 10.0);
+  n.readInRange("max_depth_m", c.max_depth_m, 1.0, 1e4);
+  n.readInRange("max_iterations", c.max_iterations, 1, 100);
+  if (c.min_depth_m >= c.max_depth_m) n.fail("min_depth_m", "must be smaller than max_depth_m");
+  n.finish();
+  return c;
+}
+
 MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
   MsckfConfig c;
   n.readInRange("gravity_mps2", c.gravity_mps2, 9.0, 10.5);
@@ -25,11 +37,12 @@ MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
 
   n.readInRange("pixel_noise_px", c.pixel_noise_px, 0.01, 20.0);
   n.readInRange("min_track_length", c.min_track_length, 2, 1000);
-  n.readInRange("triangulation_max_reproj_px", c.triangulation_max_reproj_px, 0.1, 100.0);
-  n.readInRange("triangulation_min_parallax", c.triangulation_min_parallax, 0.0, 1.0);
-  n.readInRange("triangulation_min_depth_m", c.triangulation_min_depth_m, 0.01, 10.0);
-  n.readInRange("triangulation_max_depth_m", c.triangulation_max_depth_m, 1.0, 1e4);
-  n.readInRange("triangulation_max_iterations", c.triangulation_max_iterations, 1, 100);
+  // The flat keys of earlier parameter files: say where they went rather than "unknown key".
+  for (const char* k : {"max_reproj_px", "min_parallax", "min_depth_m", "max_depth_m", "max_iterations"})
+    if (n.has(std::string("triangulation_") + k))
+      n.fail(std::string("triangulation_") + k,
+             std::string("moved to the triangulation sub-map: triangulation: {") + k + ": ...}");
+  c.triangulation = TriangulationConfig::fromYaml(n.child("triangulation"));
   n.readInRange("chi2_confidence", c.chi2_confidence, 0.5, 0.9999);
 
   n.readInRange("max_clones", c.max_clones, 4, 200);
@@ -71,8 +84,6 @@ MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("nis_window_frames", c.nis_window_frames, 1, 10000);
   n.readInRange("nis_max_reject_ratio", c.nis_max_reject_ratio, 0.0, 1.0);
   n.readInRange("nis_min_features", c.nis_min_features, 1, 10000);
-  if (c.triangulation_min_depth_m >= c.triangulation_max_depth_m)
-    n.fail("triangulation_min_depth_m", "must be smaller than triangulation_max_depth_m");
   n.finish();
   return c;
 }

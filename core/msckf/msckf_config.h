@@ -14,6 +14,17 @@ enum class GyroBiasFusion {
   kContinuous,  ///< initial + a pseudo-measurement z = b_g with the corrector's covariance at every frame
 };
 
+/// Triangulation of a finished track (msckf/triangulation.h), the `triangulation:` sub-map of the MSCKF's YAML.
+struct TriangulationConfig {
+  double max_reproj_px = 3.0;  ///< max reprojection error of a triangulated feature, cam0 pixels
+  double min_parallax = 0.01;  ///< max camera-centre distance / depth (stereo counts)
+  double min_depth_m = 0.1;
+  double max_depth_m = 60.0;
+  int max_iterations = 10;  ///< Levenberg-Marquardt iterations
+
+  static TriangulationConfig fromYaml(const ConfigNode& node);
+};
+
 struct MsckfConfig {
   // --- World -------------------------------------------------------------
   double gravity_mps2 = 9.81;  ///< g_G = [0, 0, -gravity]
@@ -26,14 +37,10 @@ struct MsckfConfig {
   double max_imu_extrapolation_s = 0.05;  ///< frame newer than the last IMU sample by more: rejected
 
   // --- Camera / features -------------------------------------------------
-  double pixel_noise_px = 1.0;               ///< 1-sigma of a normalized-coordinate observation, in cam0 pixels
-  int min_track_length = 3;                  ///< observations (frames) a track needs to be used
-  double triangulation_max_reproj_px = 3.0;  ///< max reprojection error of a triangulated feature
-  double triangulation_min_parallax = 0.01;  ///< max camera-centre distance / depth (stereo counts)
-  double triangulation_min_depth_m = 0.1;
-  double triangulation_max_depth_m = 60.0;
-  int triangulation_max_iterations = 10;  ///< Levenberg-Marquardt iterations
-  double chi2_confidence = 0.95;          ///< gating quantile of the chi-squared test
+  double pixel_noise_px = 1.0;        ///< 1-sigma of a normalized-coordinate observation, in cam0 pixels
+  int min_track_length = 3;           ///< observations (frames) a track needs to be used
+  TriangulationConfig triangulation;  ///< `triangulation:` sub-map
+  double chi2_confidence = 0.95;      ///< gating quantile of the chi-squared test
 
   // --- Sliding window (S-MSCKF pruning) -----------------------------------
   int max_clones = 20;                 ///< window size; 2 clones are pruned when exceeded

@@ -14,16 +14,6 @@ ImuNoise imuNoiseFrom(const ImuCalibration& c, const MsckfConfig& k) {
   return n;
 }
 
-ImuSample interpolateImu(const ImuSample& a, const ImuSample& b, int64_t t_ns) {
-  ImuSample s;
-  s.t_ns = t_ns;
-  const double span = static_cast<double>(b.t_ns - a.t_ns);
-  const double u = span > 0.0 ? static_cast<double>(t_ns - a.t_ns) / span : 1.0;
-  s.gyro_radps = (1.0 - u) * a.gyro_radps + u * b.gyro_radps;
-  s.acc_mps2 = (1.0 - u) * a.acc_mps2 + u * b.acc_mps2;
-  return s;
-}
-
 namespace {
 
 struct Deriv {

@@ -5,6 +5,7 @@
 // modification of Phi (Hesch et al. 2014 / S-MSCKF).
 #include <Eigen/Core>
 
+#include "common/imu_buffer.h"  // interpolateImu
 #include "common/types.h"
 #include "dataset/calibration.h"
 #include "msckf/msckf_config.h"
@@ -23,9 +24,6 @@ struct ImuNoise {
   double acc_bias_var = 0.0;   ///< (m/s^3)^2 / Hz
 };
 ImuNoise imuNoiseFrom(const ImuCalibration& calib, const MsckfConfig& config);
-
-/// The measurement at time t on the straight line between samples a and b.
-ImuSample interpolateImu(const ImuSample& a, const ImuSample& b, int64_t t_ns);
 
 /// RK4 of q_I_G, v_G_I, p_G_I from a.t_ns to b.t_ns; the bias-corrected
 /// measurements vary linearly between a and b. Sets s.t_ns = b.t_ns.

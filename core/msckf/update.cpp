@@ -4,6 +4,7 @@
 #include <Eigen/QR>
 #include <map>
 
+#include "common/ekf_update.h"
 #include "common/math.h"
 
 namespace lmsckf::msckf {
@@ -120,28 +121,11 @@ double FeatureGate::mahalanobis(const FeatureJacobian& fj) {
   return chol.matrixL().solve(fj.r).squaredNorm();
 }
 
-void applyCorrection(FilterState& x, const Eigen::VectorXd& dx) {
-  ImuState& s = x.imu;
-  s.q_I_G = JplQuaternion::fromSmallAngle(dx.segment<3>(kTheta)) * s.q_I_G;
-  s.b_g += dx.segment<3>(kBg);
-  s.v_G_I += dx.segment<3>(kVel);
-  s.b_a += dx.segment<3>(kBa);
-  s.p_G_I += dx.segment<3>(kPos);
-  s.q_C0_I = JplQuaternion::fromSmallAngle(dx.segment<3>(kThetaExt)) * s.q_C0_I;
-  s.p_I_C0 += dx.segment<3>(kPosExt);
-  int k = 0;
-  for (auto& kv : x.clones) {
-    const int i = kImuDim + kCloneDim * k++;
-    kv.second.q_C0_G = JplQuaternion::fromSmallAngle(dx.segment<3>(i)) * kv.second.q_C0_G;
-    kv.second.p_G_C0 += dx.segment<3>(i + 3);
-  }
-}
-
 Eigen::VectorXd visualUpdate(FilterState& x, const std::vector<FeatureJacobian>& features, double sigma2) {
   const int n = x.dim();
   int rows = 0;
   for (const auto& f : features) rows += static_cast<int>(f.r.size());
-  if (rows == 0 || n == kImuDim) return Eigen::VectorXd::Zero(n);
+  if (rows == 0 || x.clones.empty()) return Eigen::VectorXd::Zero(n);
 
   // The stereo model involves only the clones the features were seen in:
   // work on those columns (u), in state order.
@@ -199,36 +183,13 @@ Eigen::VectorXd visualUpdate(FilterState& x, const std::vector<FeatureJacobian>&
     rows = nu;
   }
 
-  // K = P H^T S^-1 on the involved columns; S = H P_uu H^T + sigma2 I = L L^T.
-  Eigen::MatrixXd P_u(nu, n);
-  for (size_t b = 0; b < state_idx.size(); ++b)
-    P_u.middleRows<kCloneDim>(kCloneDim * static_cast<int>(b)) = x.P.middleRows<kCloneDim>(state_idx[b]);
-  Eigen::MatrixXd W = H * P_u;  // H P_u,: (rows x n)
-  Eigen::MatrixXd S(rows, rows);
-  Eigen::MatrixXd HP_uu(rows, nu);
-  for (size_t b = 0; b < state_idx.size(); ++b)
-    HP_uu.middleCols<kCloneDim>(kCloneDim * static_cast<int>(b)) = W.middleCols<kCloneDim>(state_idx[b]);
-  S.noalias() = HP_uu * H.transpose();
-  S.diagonal().array() += sigma2;
-  const Eigen::LLT<Eigen::MatrixXd> chol(S);
-  chol.matrixL().solveInPlace(W);                     // W = L^-1 H P
-  const Eigen::VectorXd v = chol.matrixL().solve(r);  // L^-1 r
-  Eigen::VectorXd dx = W.transpose() * v;             // K r = P H^T L^-T L^-1 r
-  // P <- P - W^T W  (= P - K S K^T), as a symmetric rank update of the lower half.
-  x.P.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose(), -1.0);
-  x.P.triangularView<Eigen::StrictlyUpper>() = x.P.transpose().triangularView<Eigen::StrictlyUpper>();
-  applyCorrection(x, dx);
+  std::vector<StateColumns> columns;
+  columns.reserve(state_idx.size());
+  for (const int i : state_idx) columns.push_back({i, kCloneDim});
+  const Eigen::VectorXd dx =
+      ekfUpdate(x.P, columns, H, r, Eigen::MatrixXd(sigma2 * Eigen::MatrixXd::Identity(rows, rows)));
+  x.applyCorrection(dx);
   return dx;
-}
-
-void linearUpdate(FilterState& x, const Eigen::MatrixXd& H, const Eigen::VectorXd& r, const Eigen::MatrixXd& R) {
-  const Eigen::MatrixXd HP = H * x.P;
-  Eigen::MatrixXd S = HP * H.transpose() + R;
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
-  const Eigen::VectorXd dx = HP.transpose() * ldlt.solve(r);
-  x.P.noalias() -= HP.transpose() * ldlt.solve(HP);
-  symmetrize(x.P);
-  applyCorrection(x, dx);
 }
 
 }  // namespace lmsckf::msckf

@@ -2,7 +2,8 @@
 // Measurement model and EKF update (Mourikis & Roumeliotis 2007 Sec. III-E,
 // stereo as Sun et al. 2018 Appendix B): per observation 4 rows (cam0 and
 // cam1 normalized coordinates; 2 when cam1 did not match), left null-space
-// projection of H_f, chi-squared gate, QR compression, symmetric update.
+// projection of H_f, chi-squared gate, QR compression, then the one EKF
+// update (common/ekf_update.h).
 #include <Eigen/Geometry>
 #include <map>
 #include <vector>
@@ -59,15 +60,9 @@ class FeatureGate {
 
 /// Stacks the features' measurements, compresses them by QR when there are
 /// more rows than clone columns (Mourikis eq. 26-28), and applies the EKF
-/// update: K = P H^T S^-1, dx = K r, P <- P - K S K^T (symmetrized).
-/// Returns the correction (already applied) for diagnostics.
+/// update (common/ekf_update.h) on the columns of the clones involved, then
+/// the correction to every block of the state. Returns the correction (already
+/// applied) for diagnostics.
 Eigen::VectorXd visualUpdate(FilterState& x, const std::vector<FeatureJacobian>& features, double sigma2);
-
-/// Applies an error-state correction dx (size x.dim()) to the nominal state:
-/// q <- dq(dtheta) ⊗ q for the JPL quaternions, additive for the rest.
-void applyCorrection(FilterState& x, const Eigen::VectorXd& dx);
-
-/// Generic linear update with full-width H (rows x dim) and noise R.
-void linearUpdate(FilterState& x, const Eigen::MatrixXd& H, const Eigen::VectorXd& r, const Eigen::MatrixXd& R);
 
 }  // namespace lmsckf::msckf

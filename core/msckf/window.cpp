@@ -1,6 +1,7 @@
 #include "msckf/window.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "msckf/augmentation.h"
 #include "msckf/update.h"
@@ -15,43 +16,6 @@ void UpdateStats::add(const UpdateStats& o) {
   rows += o.rows;
   max_nis_per_dof = std::max(max_nis_per_dof, o.max_nis_per_dof);
 }
-
-namespace {
-
-// Triangulates (if needed), builds the projected Jacobian on `clone_ids` and
-// gates it. Returns true and appends to `out` when the feature passes.
-bool gateFeature(Feature& f, const FilterState& x, const std::vector<int64_t>& clone_ids, const UpdateContext& ctx,
-                 FeatureGate& gate, std::vector<FeatureJacobian>& out, UpdateStats& stats) {
-  if (!f.initialized) {
-    const std::vector<View> views = collectViews(f, x.clones, ctx.T_C1_C0);
-    Eigen::Vector3d p_G;
-    if (triangulate(views, ctx.triangulation, p_G) != TriangulationResult::kOk) {
-      ++stats.triangulation_failed;
-      return false;
-    }
-    f.p_G = p_G;
-    f.initialized = true;
-  }
-  FeatureJacobian fj;
-  if (!featureJacobian(f, x, clone_ids, ctx.T_C1_C0, ctx.config->observability_constraint, ctx.g_G, fj)) {
-    ++stats.triangulation_failed;
-    return false;
-  }
-  ++stats.candidates;
-  const int dof = static_cast<int>(fj.r.size());
-  const double gamma = gate.mahalanobis(fj);
-  if (!(gamma < (*ctx.chi2)(dof))) {
-    ++stats.chi2_rejected;
-    return false;
-  }
-  stats.max_nis_per_dof = std::max(stats.max_nis_per_dof, gamma / dof);
-  stats.rows += dof;
-  ++stats.used;
-  out.push_back(std::move(fj));
-  return true;
-}
-
-}  // namespace
 
 std::vector<int64_t> findRedundantClones(const FilterState& x, double tracking_rate, const MsckfConfig& config) {
   std::vector<int64_t> ids;
@@ -79,11 +43,87 @@ std::vector<int64_t> findRedundantClones(const FilterState& x, double tracking_r
   return ids;
 }
 
-UpdateStats updateWindow(FilterState& x, FeatureMap& features, const std::vector<uint64_t>& current_ids,
-                         double tracking_rate, const UpdateContext& ctx) {
+VisualUpdater::VisualUpdater(const MsckfConfig& config, const Eigen::Isometry3d& T_C1_C0, double fu_px)
+    : config_(config),
+      T_C1_C0_(T_C1_C0),
+      chi2_(config.chi2_confidence),
+      sigma2_(std::pow(config.pixel_noise_px / fu_px, 2)),
+      g_G_(gravityVector(config.gravity_mps2)) {
+  triangulation_.max_reproj_norm = config.triangulation.max_reproj_px / fu_px;
+  triangulation_.min_parallax = config.triangulation.min_parallax;
+  triangulation_.min_depth_m = config.triangulation.min_depth_m;
+  triangulation_.max_depth_m = config.triangulation.max_depth_m;
+  triangulation_.max_iterations = config.triangulation.max_iterations;
+}
+
+FrameTracks VisualUpdater::addObservations(const FeatureFrame& frame) {
+  FrameTracks out;
+  out.ids.reserve(frame.features.size());
+  int tracked = 0;
+  for (const FeatureObservation& o : frame.features) {
+    if (!o.xy0_norm.allFinite() || (o.has_cam1 && !o.xy1_norm.allFinite())) {
+      ++out.dropped;
+      continue;
+    }
+    StereoObservation z;
+    z.xy0 = o.xy0_norm;
+    z.has_cam1 = o.has_cam1;
+    z.xy1 = o.xy1_norm;
+    auto it = features_.find(o.id);
+    if (it != features_.end()) {
+      ++tracked;
+    } else {
+      it = features_.emplace(o.id, Feature()).first;
+      it->second.id = o.id;
+    }
+    it->second.observations[frame.t_ns] = z;
+    out.ids.push_back(o.id);
+  }
+  std::sort(out.ids.begin(), out.ids.end());
+  out.ids.erase(std::unique(out.ids.begin(), out.ids.end()), out.ids.end());
+  out.tracking_rate = out.ids.empty() ? 0.0 : static_cast<double>(tracked) / static_cast<double>(out.ids.size());
+  return out;
+}
+
+// Triangulates (if needed), builds the projected Jacobian on `clone_ids` and
+// gates it. Returns true and appends to `out` when the feature passes.
+bool VisualUpdater::gateFeature(Feature& f, const FilterState& x, const std::vector<int64_t>& clone_ids,
+                                FeatureGate& gate, std::vector<FeatureJacobian>& out, UpdateStats& stats) const {
+  if (!f.initialized) {
+    const std::vector<View> views = collectViews(f, x.clones, T_C1_C0_);
+    Eigen::Vector3d p_G;
+    if (triangulate(views, triangulation_, p_G) != TriangulationResult::kOk) {
+      ++stats.triangulation_failed;
+      return false;
+    }
+    f.p_G = p_G;
+    f.initialized = true;
+  }
+  FeatureJacobian fj;
+  if (!featureJacobian(f, x, clone_ids, T_C1_C0_, config_.observability_constraint, g_G_, fj)) {
+    ++stats.triangulation_failed;
+    return false;
+  }
+  ++stats.candidates;
+  const int dof = static_cast<int>(fj.r.size());
+  const double gamma = gate.mahalanobis(fj);
+  if (!(gamma < chi2_(dof))) {
+    ++stats.chi2_rejected;
+    return false;
+  }
+  stats.max_nis_per_dof = std::max(stats.max_nis_per_dof, gamma / dof);
+  stats.rows += dof;
+  ++stats.used;
+  out.push_back(std::move(fj));
+  return true;
+}
+
+UpdateStats VisualUpdater::update(FilterState& x, const FrameTracks& tracks) {
   UpdateStats stats;
   std::vector<FeatureJacobian> jacobians;
-  FeatureGate gate(x, ctx.sigma2);
+  FeatureGate gate(x, sigma2_);
+  FeatureMap& features = features_;
+  const std::vector<uint64_t>& current_ids = tracks.ids;
   // 1. Finished tracks, on every clone still in the window.
   std::vector<uint64_t> finished;
   for (auto& [id, f] : features) {
@@ -92,25 +132,25 @@ UpdateStats updateWindow(FilterState& x, FeatureMap& features, const std::vector
     std::vector<int64_t> clone_ids;
     for (const auto& kv : f.observations)
       if (x.clones.count(kv.first)) clone_ids.push_back(kv.first);
-    if (static_cast<int>(clone_ids.size()) < ctx.config->min_track_length) continue;
-    gateFeature(f, x, clone_ids, ctx, gate, jacobians, stats);
+    if (static_cast<int>(clone_ids.size()) < config_.min_track_length) continue;
+    gateFeature(f, x, clone_ids, gate, jacobians, stats);
   }
   for (const uint64_t id : finished) features.erase(id);
 
   // 2. Redundant clones, when the window is full.
   std::vector<int64_t> remove;
-  if (static_cast<int>(x.clones.size()) > ctx.config->max_clones)
-    remove = findRedundantClones(x, tracking_rate, *ctx.config);
+  if (static_cast<int>(x.clones.size()) > config_.max_clones)
+    remove = findRedundantClones(x, tracks.tracking_rate, config_);
   for (auto& [id, f] : features) {
     if (remove.empty()) break;
     std::vector<int64_t> involved;
     for (const int64_t t : remove)
       if (f.observations.count(t)) involved.push_back(t);
     if (involved.size() < 2) continue;  // one view of a feature says nothing on its own
-    gateFeature(f, x, involved, ctx, gate, jacobians, stats);
+    gateFeature(f, x, involved, gate, jacobians, stats);
   }
 
-  if (!jacobians.empty()) visualUpdate(x, jacobians, ctx.sigma2);
+  if (!jacobians.empty()) visualUpdate(x, jacobians, sigma2_);
 
   if (!remove.empty()) {
     for (auto it = features.begin(); it != features.end();) {

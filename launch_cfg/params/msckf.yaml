@@ -14,11 +14,12 @@ max_imu_extrapolation_s: 0.05
 # Features / measurement model
 pixel_noise_px: 1.0            # 1-sigma of an undistorted normalized observation, in cam0 pixels
 min_track_length: 3
-triangulation_max_reproj_px: 3.0
-triangulation_min_parallax: 0.01   # max camera-centre distance / depth (stereo baseline counts)
-triangulation_min_depth_m: 0.1
-triangulation_max_depth_m: 60.0
-triangulation_max_iterations: 10
+triangulation:                 # linear start + Levenberg-Marquardt in inverse depth, then checks
+  max_reproj_px: 3.0
+  min_parallax: 0.01           # max camera-centre distance / depth (stereo baseline counts)
+  min_depth_m: 0.1             # must be smaller than max_depth_m
+  max_depth_m: 60.0
+  max_iterations: 10           # Levenberg-Marquardt iterations
 chi2_confidence: 0.95          # upper 95 % quantile gate (not S-MSCKF's 5 % one)
 
 # Sliding window with S-MSCKF pruning (2 clones removed when over max_clones)

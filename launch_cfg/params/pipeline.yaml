@@ -20,3 +20,6 @@ gyro_bias:
 
 msckf:
   gyro_bias_fusion: initial   # off | initial | continuous
+  triangulation:              # sub-map; every key and its range: launch_cfg/params/msckf.yaml
+    max_reproj_px: 3.0
+    max_depth_m: 60.0

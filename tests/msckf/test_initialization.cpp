@@ -63,7 +63,8 @@ TEST(MsckfInitialization, DetectsStillWindowAndNotMotion) {
   sc.ramp_s = 0.5;
   sc.landmarks = 10;
   const test::Simulator sim(sc, eurocDefaultCalibration());
-  std::deque<ImuSample> buf(sim.imu.begin(), sim.imu.end());
+  ImuBuffer buf;
+  for (const ImuSample& s : sim.imu) buf.add(s);
   const MsckfConfig cfg;
   const StillnessReport still = detectStill(buf, sim.imu.front().t_ns + toNanoseconds(1.4), cfg);
   EXPECT_TRUE(still.enough_data);
