@@ -10,12 +10,14 @@
 
 namespace lmsckf::bias {
 
+/// One estimate of a bias track (e.g. a row of lmsckf_gyro_bias's CSV): bias and per-axis sigma in the IMU frame.
 struct BiasTrackPoint {
   int64_t t_ns = 0;
   Eigen::Vector3d bias_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_radps = Eigen::Vector3d::Zero();
 };
 
+/// Errors of a track against the ground truth, per IMU axis, rad/s (times in s).
 struct BiasEvaluation {
   std::size_t compared = 0;  ///< track points inside the ground truth's time span
   double track_start_s = 0;  ///< times below are relative to the first track point

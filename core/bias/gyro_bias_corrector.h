@@ -52,6 +52,7 @@ enum class AxisStatus {
 };
 std::string toString(AxisStatus s);
 
+/// Counters over the corrector's lifetime.
 struct GyroBiasCounters {
   uint64_t samples_in = 0;
   uint64_t accepted = 0;  ///< propagated samples (not counting init/gap restarts)
@@ -69,6 +70,7 @@ struct GyroBiasCounters {
   double staticDutyCycle() const { return accepted ? double(static_updates) / double(accepted) : 0.0; }
 };
 
+/// Which bias directions the data have constrained so far (IMU frame I, rad/s).
 struct ObservabilityReport {
   Eigen::Vector3d gravity_dir_I = Eigen::Vector3d::UnitZ();  ///< unit gravity (up) direction in I
   Eigen::Vector3d sigma_radps = Eigen::Vector3d::Zero();     ///< per IMU axis
@@ -77,6 +79,8 @@ struct ObservabilityReport {
   std::array<AxisStatus, 3> axis{AxisStatus::kConverging, AxisStatus::kConverging, AxisStatus::kConverging};
 };
 
+/// The corrector. Owns its filter (AttitudeBiasFilter of config.mode), its window and rest detector;
+/// copies the config and the IMU calibration's densities. Not thread-safe; samples in time order.
 class GyroBiasCorrector {
  public:
   explicit GyroBiasCorrector(const GyroBiasConfig& config = GyroBiasConfig{},

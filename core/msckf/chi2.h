@@ -18,6 +18,7 @@ double chi2Quantile(double p, int dof);
 
 /// Quantiles for dof 1..max_dof precomputed at construction (fast lookup in
 /// the update); larger dof are computed on demand.
+/// Gate values chi2Quantile(confidence, dof); immutable after construction.
 class Chi2Table {
  public:
   explicit Chi2Table(double confidence = 0.95, int max_dof = 500);

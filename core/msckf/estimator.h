@@ -25,6 +25,7 @@
 
 namespace lmsckf::msckf {
 
+/// What the estimator did so far (counters, last errors, timing); a copy, cheap to read every frame.
 struct EstimatorStatus {
   bool initialized = false;
   std::string message;  ///< what the estimator is doing / waiting for
@@ -47,6 +48,10 @@ struct EstimatorStatus {
   int64_t init_t_ns = 0;  ///< stamp of the last (re-)initialization
 };
 
+/// The backend. Holds its own copies of the calibration and the configuration; owns the filter state,
+/// the feature tracks (in its VisualUpdater) and the IMU buffers. Not thread-safe: one caller feeds it in
+/// timestamp order. Frames: world G (gravity aligned, z up, origin and yaw of the IMU at initialization),
+/// IMU I, cam0 C0, body B (calibration's T_B_I); outputs are body poses in G (= W of OdometryEstimate).
 class Estimator {
  public:
   Estimator(const StereoCalibration& calibration, const MsckfConfig& config);

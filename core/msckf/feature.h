@@ -15,6 +15,7 @@ struct StereoObservation {
   int rows() const { return has_cam1 ? 4 : 2; }
 };
 
+/// One feature track: its observations by clone stamp and, once triangulated, its world position p_G (m).
 struct Feature {
   uint64_t id = 0;
   std::map<int64_t, StereoObservation> observations;  ///< clone stamp -> observation

@@ -10,6 +10,7 @@
 
 namespace lmsckf::msckf {
 
+/// Divergence detector of the filter after each frame (thresholds from MsckfConfig, copied).
 class HealthMonitor {
  public:
   explicit HealthMonitor(const MsckfConfig& config) : config_(config) {}

@@ -14,6 +14,7 @@
 
 namespace lmsckf::msckf {
 
+/// The still detector's verdict on a window of IMU samples (means and spreads of its block means).
 struct StillnessReport {
   bool enough_data = false;  ///< the buffer spans the whole window
   bool still = false;

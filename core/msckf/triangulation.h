@@ -12,6 +12,7 @@
 
 namespace lmsckf::msckf {
 
+/// Triangulation checks in normalized units (the VisualUpdater converts TriangulationConfig's pixels with fu).
 struct TriangulationParams {
   double max_reproj_norm = 3.0 / 458.0;  ///< max reprojection error (normalized units)
   double min_parallax = 0.01;            ///< max camera-centre distance / depth

@@ -17,7 +17,7 @@
 
 namespace lmsckf::msckf {
 
-/// Counters of one frame's updates.
+/// Counters of one frame's visual update (reported in EstimatorStatus::last_update).
 struct UpdateStats {
   int candidates = 0;  ///< features that reached the chi2 gate
   int used = 0;        ///< features in the update
