@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "common/statistics.h"
 #include "common/types.h"
 
 namespace lmsckf::eval {
@@ -14,13 +15,11 @@ Coverage computeCoverage(const Trajectory& est, const Trajectory& gt, int64_t ma
   c.gt_span_s = toSeconds(g1 - g0);
   if (est.empty()) return c;
 
-  std::vector<int64_t> periods;
-  for (size_t k = 1; k < est.size(); ++k) periods.push_back(est[k].t_ns - est[k - 1].t_ns);
+  std::vector<double> periods_ns;  // exact in a double below 2^53 ns (104 days)
+  for (size_t k = 1; k < est.size(); ++k) periods_ns.push_back(static_cast<double>(est[k].t_ns - est[k - 1].t_ns));
   int64_t half_period = 0;
-  if (!periods.empty()) {
-    std::nth_element(periods.begin(), periods.begin() + static_cast<long>(periods.size() / 2), periods.end());
-    half_period = std::min(periods[periods.size() / 2], max_gap_ns) / 2;
-  }
+  if (const auto typical = upperMedian(std::move(periods_ns)))
+    half_period = std::min(static_cast<int64_t>(*typical), max_gap_ns) / 2;
 
   // Covered intervals, merged on the fly (estimates are time-ordered).
   int64_t covered = 0, cur_lo = 0, cur_hi = 0, max_gap = 0;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include "common/statistics.h"
 
 namespace lmsckf::eval {
 
@@ -20,11 +23,10 @@ ErrorStats computeStats(std::vector<double> values) {
   double var = 0.0;
   for (double v : values) var += (v - s.mean) * (v - s.mean);
   s.std = std::sqrt(var / n);
-  std::sort(values.begin(), values.end());
-  s.min = values.front();
-  s.max = values.back();
-  const size_t mid = values.size() / 2;
-  s.median = values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+  const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+  s.min = *lo;
+  s.max = *hi;
+  s.median = *median(std::move(values));
   return s;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Summary statistics of an error sequence, as evo reports them (numpy:
-// std is the population standard deviation, median of an even count is the
-// mean of the two middle values).
+// std is the population standard deviation; the median is lmsckf::median,
+// common/statistics.h: the mean of the two middle values for an even count).
 #include <cstddef>
 #include <vector>
 

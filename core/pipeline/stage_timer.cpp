@@ -3,8 +3,9 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cmath>
 #include <numeric>
+
+#include "common/statistics.h"
 
 namespace lmsckf::pipeline {
 
@@ -30,14 +31,6 @@ void StageTimer::endFrame() {
   cur_wall_ms_ = 0.0;
 }
 
-double percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double rank = std::ceil(p / 100.0 * static_cast<double>(values.size()));
-  const size_t idx = static_cast<size_t>(std::clamp(rank, 1.0, static_cast<double>(values.size()))) - 1;
-  return values[idx];
-}
-
 TimingSummary summarize(const std::string& stage, const std::vector<double>& cpu_ms,
                         const std::vector<double>& wall_ms) {
   TimingSummary s;
@@ -47,11 +40,11 @@ TimingSummary summarize(const std::string& stage, const std::vector<double>& cpu
   const double n = static_cast<double>(cpu_ms.size());
   s.cpu_total_ms = std::accumulate(cpu_ms.begin(), cpu_ms.end(), 0.0);
   s.cpu_mean_ms = s.cpu_total_ms / n;
-  s.cpu_p99_ms = percentile(cpu_ms, 99.0);
+  s.cpu_p99_ms = percentile(cpu_ms, 99.0).value_or(0.0);
   s.cpu_max_ms = *std::max_element(cpu_ms.begin(), cpu_ms.end());
   s.wall_total_ms = std::accumulate(wall_ms.begin(), wall_ms.end(), 0.0);
   s.wall_mean_ms = wall_ms.empty() ? 0.0 : s.wall_total_ms / static_cast<double>(wall_ms.size());
-  s.wall_p99_ms = percentile(wall_ms, 99.0);
+  s.wall_p99_ms = percentile(wall_ms, 99.0).value_or(0.0);
   return s;
 }
 

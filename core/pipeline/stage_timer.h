@@ -54,9 +54,8 @@ class StageTimer {
   std::vector<double> cpu_ms_, wall_ms_;
 };
 
-/// p-th percentile (0..100) by nearest rank; 0 for an empty input.
-double percentile(std::vector<double> values, double p);
-/// Summary of per-frame values that are sums of several stages.
+/// Summary of per-frame values that are sums of several stages. p99 is the
+/// nearest-rank percentile (common/statistics.h); an empty input gives zeros.
 TimingSummary summarize(const std::string& stage, const std::vector<double>& cpu_ms,
                         const std::vector<double>& wall_ms);
 
