@@ -24,7 +24,8 @@ geometry_msgs::msg::Vector3 vec3(const Eigen::Vector3d& v) {
 }
 
 Eigen::Vector3d vec3(const geometry_msgs::msg::Vector3& m, const std::string& source, const char* field) {
-  if (!finite3(m.x(), m.y(), m.z())) throw InputError(source, std::string(field) + " is not finite");
+  if (!finite3(m.x(), m.y(), m.z()))
+    throw InputError(source, std::string(field) + " is not finite", InputFault::kNonFinite);
   return Eigen::Vector3d(m.x(), m.y(), m.z());
 }
 
@@ -55,7 +56,7 @@ builtin_interfaces::msg::Time toTimeMsg(int64_t t_ns) {
 
 int64_t fromTimeMsg(const builtin_interfaces::msg::Time& t, const std::string& source) {
   if (t.nanosec() >= 1000000000u)
-    throw InputError(source, "header.stamp.nanosec " + std::to_string(t.nanosec()) + " >= 1e9");
+    throw InputError(source, "header.stamp.nanosec " + std::to_string(t.nanosec()) + " >= 1e9", InputFault::kMalformed);
   return static_cast<int64_t>(t.sec()) * kSToNs + static_cast<int64_t>(t.nanosec());
 }
 
@@ -94,20 +95,26 @@ sensor_msgs::msg::Image emptyImageMsg(int64_t t_ns, const std::string& frame_id)
 cv::Mat fromImageMsg(const sensor_msgs::msg::Image& msg, const std::string& source, bool allow_empty) {
   if (allow_empty && msg.width() == 0 && msg.height() == 0 && msg.step() == 0 && msg.data().empty()) return cv::Mat();
   if (msg.encoding() != kMono8)
-    throw InputError(source, "image encoding '" + msg.encoding() + "' is not supported (only mono8 for now)");
+    throw InputError(source, "image encoding '" + msg.encoding() + "' is not supported (only mono8 for now)",
+                     InputFault::kWrongFormat);
   if (msg.width() == 0 || msg.height() == 0)
-    throw InputError(source, "image size " + std::to_string(msg.width()) + "x" + std::to_string(msg.height()));
+    throw InputError(source, "image size " + std::to_string(msg.width()) + "x" + std::to_string(msg.height()),
+                     InputFault::kWrongFormat);
   if (msg.width() > 1u << 15 || msg.height() > 1u << 15)
-    throw InputError(source, "image size " + std::to_string(msg.width()) + "x" + std::to_string(msg.height()) +
-                                 " is implausibly large");
-  if (msg.is_bigendian() > 1) throw InputError(source, "is_bigendian must be 0 or 1");
+    throw InputError(
+        source,
+        "image size " + std::to_string(msg.width()) + "x" + std::to_string(msg.height()) + " is implausibly large",
+        InputFault::kWrongFormat);
+  if (msg.is_bigendian() > 1) throw InputError(source, "is_bigendian must be 0 or 1", InputFault::kWrongFormat);
   if (msg.step() < msg.width())
     throw InputError(source,
-                     "step " + std::to_string(msg.step()) + " < width " + std::to_string(msg.width()) + " for mono8");
+                     "step " + std::to_string(msg.step()) + " < width " + std::to_string(msg.width()) + " for mono8",
+                     InputFault::kWrongFormat);
   const size_t expected = static_cast<size_t>(msg.step()) * msg.height();
   if (msg.data().size() != expected)
     throw InputError(
-        source, "data has " + std::to_string(msg.data().size()) + " bytes, step*height = " + std::to_string(expected));
+        source, "data has " + std::to_string(msg.data().size()) + " bytes, step*height = " + std::to_string(expected),
+        InputFault::kWrongFormat);
   cv::Mat out(static_cast<int>(msg.height()), static_cast<int>(msg.width()), CV_8UC1);
   for (int r = 0; r < out.rows; ++r)
     std::memcpy(out.ptr<uint8_t>(r), msg.data().data() + static_cast<size_t>(r) * msg.step(), msg.width());
@@ -175,8 +182,10 @@ FeatureFrame fromFeaturesMsg(const lmsckf_msgs::msg::TrackedFeatures& msg, const
                          t.x1_norm(), t.y1_norm(), t.u1_px(), t.v1_px()};
     for (double x : v)
       if (!std::isfinite(x))
-        throw InputError(source, "feature " + std::to_string(t.id()) + " has a non-finite coordinate");
-    if (!ids.insert(t.id()).second) throw InputError(source, "duplicate feature id " + std::to_string(t.id()));
+        throw InputError(source, "feature " + std::to_string(t.id()) + " has a non-finite coordinate",
+                         InputFault::kNonFinite);
+    if (!ids.insert(t.id()).second)
+      throw InputError(source, "duplicate feature id " + std::to_string(t.id()), InputFault::kMalformed);
     FeatureObservation& o = f.features[i];
     o.id = t.id();
     o.age = t.age();
@@ -208,7 +217,7 @@ GyroBiasEstimate fromGyroBiasMsg(const lmsckf_msgs::msg::GyroBias& msg, const st
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k) {
       const double v = msg.covariance()[static_cast<size_t>(3 * r + k)];
-      if (!std::isfinite(v)) throw InputError(source, "covariance is not finite");
+      if (!std::isfinite(v)) throw InputError(source, "covariance is not finite", InputFault::kNonFinite);
       b.covariance_radps2(r, k) = v;
     }
   b.valid = msg.valid();

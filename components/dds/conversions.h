@@ -1,7 +1,9 @@
 #pragma once
 // IDL <-> core conversions. Everything that arrives from the network is
 // validated: a wrong encoding, size, step or a non-finite number throws
-// InputError naming `source` (normally the DDS topic), never crashes.
+// InputError naming `source` (normally the DDS topic) with its InputFault
+// (common/error.h), never crashes; the components then drop it under the
+// input policy (pipeline/input_guard.h, dds/input_status.h).
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
 #include <string>

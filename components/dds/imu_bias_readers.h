@@ -1,11 +1,9 @@
 #pragma once
 // The IMU and (optional) gyro-bias subscriptions of the estimator-side
 // components (tracker, backend). Both feed their OrderedInputs queue the same
-// way — convert, push under the queue's mutex, wake the worker, count drops,
-// report bad samples — so they share this wiring.
+// way - convert, check under the input policy, push under the queue's mutex,
+// wake the worker - so they share this wiring.
 #include <condition_variable>
-#include <exception>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -14,42 +12,46 @@
 #include "dds/component.h"
 #include "dds/conversions.h"
 #include "dds/endpoint.h"
+#include "dds/input_status.h"
 #include "dds/topics.h"
+#include "pipeline/input_guard.h"
 
 namespace lmsckf::dds {
 
 template <typename Inputs>
 class ImuBiasReaders {
  public:
-  using Reject = std::function<void(const std::exception&)>;
-
-  /// `inputs`, `m`, `cv` and `status` must outlive this object.
-  ImuBiasReaders(Participant& participant, const ComponentOptions& opt, bool use_bias, Inputs& inputs, std::mutex& m,
-                 std::condition_variable& cv, StatusReporter& status, Reject reject)
+  /// `inputs`, `guard`, `m`, `cv` and `status` must outlive this object; `m`
+  /// guards `inputs` and `guard`. A bad sample or estimate goes to `guard`
+  /// (dropped, counted, logged); one not after the previous is a drop too.
+  ImuBiasReaders(Participant& participant, const ComponentOptions& opt, bool use_bias, Inputs& inputs,
+                 pipeline::InputGuard& guard, std::mutex& m, std::condition_variable& cv, StatusReporter& status)
       : imu_topic_(opt.topic(topic::kImu)),
         bias_topic_(opt.topic(topic::kGyroBias)),
         imu_(participant, imu_topic_, opt.sensorQos(400),
-             [this, &inputs, &m, &cv, &status, reject](const sensor_msgs::msg::Imu& msg, const fdds::SampleInfo&) {
+             [this, &inputs, &guard, &m, &cv, &status](const sensor_msgs::msg::Imu& msg, const fdds::SampleInfo&) {
+               const std::string name = messageName(imu_topic_, msg.header().stamp());
+               std::lock_guard<std::mutex> lock(m);
                try {
-                 const auto s = fromImuMsg(msg, imu_topic_);
-                 std::lock_guard<std::mutex> lock(m);
+                 const ImuSample s = fromImuMsg(msg, name);
+                 if (!guard.acceptImu(s, imu_topic_)) return;
                  if (!inputs.pushImu(s)) status.countDrop();
                  cv.notify_one();
                } catch (const InputError& e) {
-                 reject(e);
+                 guard.reject(e);
                }
              }) {
     if (!use_bias) return;
     bias_ = std::make_unique<Reader<lmsckf_msgs::msg::GyroBias>>(
         participant, bias_topic_, opt.sensorQos(400),
-        [this, &inputs, &m, &cv, reject](const lmsckf_msgs::msg::GyroBias& msg, const fdds::SampleInfo&) {
+        [this, &inputs, &guard, &m, &cv](const lmsckf_msgs::msg::GyroBias& msg, const fdds::SampleInfo&) {
+          const std::string name = messageName(bias_topic_, msg.header().stamp());
+          std::lock_guard<std::mutex> lock(m);
           try {
-            const auto b = fromGyroBiasMsg(msg, bias_topic_);
-            std::lock_guard<std::mutex> lock(m);
-            inputs.pushBias(b);
+            inputs.pushBias(fromGyroBiasMsg(msg, name));
             cv.notify_one();
           } catch (const InputError& e) {
-            reject(e);
+            guard.reject(e);
           }
         });
   }

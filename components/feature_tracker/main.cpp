@@ -1,5 +1,5 @@
 // feature_tracker: stereo images + IMU (+ gyro bias) in, tracked features out.
-// Inputs are put back into timestamp order (dds/ordered_inputs.h) so the
+// Inputs are put back into timestamp order (pipeline/ordered_inputs.h) so the
 // tracker sees exactly what lmsckf_run's pipeline gives it: raw IMU samples,
 // then per frame setGyroBias(latest estimate) and track().
 //   images: /cam{0,1}/image_enhanced, or /cam{0,1}/image_raw when the params
@@ -21,9 +21,12 @@
 #include "dds/component.h"
 #include "dds/conversions.h"
 #include "dds/imu_bias_readers.h"
-#include "dds/ordered_inputs.h"
-#include "dds/stereo_pairer.h"
+#include "dds/input_status.h"
+#include "dds/wait_for_event.h"
+#include "pipeline/input_guard.h"
+#include "pipeline/ordered_inputs.h"
 #include "pipeline/pipeline_config.h"
+#include "pipeline/stereo_pairer.h"
 #include "track/stereo_tracker.h"
 
 namespace {
@@ -47,15 +50,16 @@ int run(int argc, char** argv) {
   lmsckf::pipeline::PipelineConfig::readSwitches(root, switches);
   const bool pipeline_enhance = switches.enhance, pipeline_bias = switches.bias_correction;
   const bool use_bias = pipeline_bias && !no_bias;
-  lmsckf::track::StereoTracker tracker(ldds::calibrationFrom(calib_dir),
-                                       lmsckf::track::TrackerConfig::fromYaml(root.child("tracker")));
+  const lmsckf::StereoCalibration calibration = ldds::calibrationFrom(calib_dir);
+  const int width = calibration.cam0.model.width(), height = calibration.cam0.model.height();
+  lmsckf::track::StereoTracker tracker(calibration, lmsckf::track::TrackerConfig::fromYaml(root.child("tracker")));
 
   ldds::Participant participant(opt.dds);
   ldds::StatusReporter status(participant, opt);
   ldds::Writer<lmsckf_msgs::msg::TrackedFeatures> out(participant, opt.topic(ldds::topic::kFeatures),
                                                       opt.sensorQos(20));
 
-  using Inputs = ldds::OrderedInputs<StereoImages>;
+  using Inputs = lmsckf::pipeline::OrderedInputs<StereoImages>;
   Inputs::Options io;
   io.wait_for_bias = use_bias;
   io.max_wait = std::chrono::milliseconds(max_wait_ms);
@@ -63,28 +67,25 @@ int run(int argc, char** argv) {
   std::mutex m;
   std::condition_variable cv;
   Inputs inputs(io);
-  ldds::StereoPairer pairer;
-  uint64_t bad_input = 0;
+  lmsckf::pipeline::StereoPairer pairer;
+  lmsckf::pipeline::InputGuard guard = ldds::makeInputGuard("feature_tracker");  // guarded by m, as inputs
   bool stop = false;
-  auto reject = [&](const std::exception& e) {
-    std::lock_guard<std::mutex> lock(m);
-    ++bad_input;
-    std::cerr << "feature_tracker: dropped: " << e.what() << "\n";
-  };
 
   auto onImage = [&](int cam, const std::string& topic) {
     return [&, cam, topic](const sensor_msgs::msg::Image& msg, const ldds::fdds::SampleInfo&) {
       status.countIn();
+      const std::string name = ldds::messageName(topic, msg.header().stamp());
+      std::lock_guard<std::mutex> lock(m);
       try {
-        const int64_t t = ldds::fromTimeMsg(msg.header().stamp(), topic);
-        cv::Mat img = ldds::fromImageMsg(msg, topic, cam == 1);
-        std::lock_guard<std::mutex> lock(m);
+        const int64_t t = ldds::fromTimeMsg(msg.header().stamp(), name);
+        cv::Mat img = ldds::fromImageMsg(msg, name, cam == 1);
         if (auto pair = pairer.push(cam, t, std::move(img))) {
+          if (!guard.acceptStereo(*pair, width, height, topic)) return;
           if (!inputs.pushFrame(pair->t_ns, std::move(*pair))) status.countDrop();
           cv.notify_one();
         }
       } catch (const lmsckf::InputError& e) {
-        reject(e);
+        guard.reject(e);
       }
     };
   };
@@ -92,7 +93,7 @@ int run(int argc, char** argv) {
   const std::string img1 = opt.topic(pipeline_enhance ? ldds::topic::kCam1Enhanced : ldds::topic::kCam1Raw);
   ldds::Reader<sensor_msgs::msg::Image> r0(participant, img0, opt.sensorQos(8), onImage(0, img0));
   ldds::Reader<sensor_msgs::msg::Image> r1(participant, img1, opt.sensorQos(8), onImage(1, img1));
-  ldds::ImuBiasReaders<Inputs> imu_bias(participant, opt, use_bias, inputs, m, cv, status, reject);
+  ldds::ImuBiasReaders<Inputs> imu_bias(participant, opt, use_bias, inputs, guard, m, cv, status);
   status.setReadyCheck([&] { return r0.matched() > 0 && r1.matched() > 0 && imu_bias.matched() && out.matched() > 0; });
   status.setState("waiting");
   std::cerr << "feature_tracker: " << img0 << " + " << img1 << " + " << imu_bias.describe() << " -> " << out.topicName()
@@ -121,12 +122,13 @@ int run(int argc, char** argv) {
         status.setDetail("prior_used", st.prior_used ? "yes" : "no");
         status.setDetail("released_by_timeout", std::to_string(forced));
       } catch (const lmsckf::InputError& e) {
-        std::cerr << "feature_tracker: frame " << ev.t_ns << " rejected: " << e.what() << "\n";
+        std::lock_guard<std::mutex> lock(m);
+        guard.reject(lmsckf::InputError("frame t_ns=" + std::to_string(ev.t_ns), e.what(), e.fault()));
       }
       imu_bias.reportCounts(status);
       std::lock_guard<std::mutex> lock(m);
       status.setDetail("order_drops", std::to_string(inputs.drops() + pairer.drops()));
-      status.setDetail("bad_input", std::to_string(bad_input));
+      ldds::reportInputDrops(status, guard);
     }
   });
   ldds::waitForShutdown();
@@ -138,6 +140,7 @@ int run(int argc, char** argv) {
   worker.join();
   // Final totals for the last (alive=false) status.
   imu_bias.reportCounts(status);
+  ldds::reportInputDrops(status, guard);
   status.stop();
   return 0;
 }

@@ -1,1 +1,1 @@
-lmsckf_executable(NAME lmsckf_gyro_bias_corrector SOURCES main.cpp DEPS lmsckf_dds lmsckf_bias lmsckf_dataset)
+lmsckf_executable(NAME lmsckf_gyro_bias_corrector SOURCES main.cpp DEPS lmsckf_dds lmsckf_pipeline lmsckf_bias lmsckf_dataset)

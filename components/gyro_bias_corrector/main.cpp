@@ -11,6 +11,8 @@
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
+#include "dds/input_status.h"
+#include "pipeline/input_guard.h"
 
 namespace {
 namespace ldds = lmsckf::dds;
@@ -32,6 +34,8 @@ int run(int argc, char** argv) {
   ldds::Writer<lmsckf_msgs::msg::GyroBias> out_bias(participant, opt.topic(ldds::topic::kGyroBias), opt.sensorQos(400));
   ldds::Writer<sensor_msgs::msg::Imu> out_imu(participant, opt.topic(ldds::topic::kImuCompensated), opt.sensorQos(400));
   std::mutex m;
+  // The same policy as the tracker and the backend: they drop the same samples.
+  lmsckf::pipeline::InputGuard guard = ldds::makeInputGuard("gyro_bias_corrector");
   uint64_t dropped = 0, tick = 0;
   bool warned_stamp = false;
   const std::string imu_topic = opt.topic(ldds::topic::kImu);
@@ -41,11 +45,14 @@ int run(int argc, char** argv) {
         std::lock_guard<std::mutex> lock(m);
         lmsckf::ImuSample s;
         try {
-          s = ldds::fromImuMsg(msg, imu_topic);
+          s = ldds::fromImuMsg(msg, ldds::messageName(imu_topic, msg.header().stamp()));
         } catch (const lmsckf::InputError& e) {
-          ++dropped;
-          status.countDrop();
-          std::cerr << "gyro_bias_corrector: dropped: " << e.what() << "\n";
+          guard.reject(e);
+          ldds::reportInputDrops(status, guard);
+          return;
+        }
+        if (!guard.acceptImu(s, imu_topic)) {
+          ldds::reportInputDrops(status, guard);
           return;
         }
         const auto r = corrector.addImu(s);

@@ -1,5 +1,5 @@
 // msckf_backend: features + IMU (+ gyro bias) in, odometry out.
-// Inputs are put back into timestamp order (dds/ordered_inputs.h) so the
+// Inputs are put back into timestamp order (pipeline/ordered_inputs.h) so the
 // estimator sees what lmsckf_run's pipeline gives it: raw IMU samples, then
 // per frame addGyroBias(latest estimate) and addFeatures().
 //   in:  /lmsckf/features, /imu0, /lmsckf/gyro_bias (when pipeline.bias_correction)
@@ -18,8 +18,11 @@
 #include "dds/component.h"
 #include "dds/conversions.h"
 #include "dds/imu_bias_readers.h"
-#include "dds/ordered_inputs.h"
+#include "dds/input_status.h"
+#include "dds/wait_for_event.h"
 #include "msckf/estimator.h"
+#include "pipeline/input_guard.h"
+#include "pipeline/ordered_inputs.h"
 #include "pipeline/pipeline_config.h"
 
 namespace {
@@ -56,7 +59,7 @@ int run(int argc, char** argv) {
   ldds::Writer<lmsckf_msgs::msg::FrameAck> out_ack(participant, opt.topic(ldds::topic::kFrameAck),
                                                    ldds::StreamQos::sensor(true, 50));
 
-  using Inputs = ldds::OrderedInputs<lmsckf::FeatureFrame>;
+  using Inputs = lmsckf::pipeline::OrderedInputs<lmsckf::FeatureFrame>;
   Inputs::Options io;
   io.wait_for_bias = use_bias;
   io.max_wait = std::chrono::milliseconds(max_wait_ms);
@@ -64,29 +67,25 @@ int run(int argc, char** argv) {
   std::mutex m;
   std::condition_variable cv;
   Inputs inputs(io);
-  uint64_t bad_input = 0;
+  lmsckf::pipeline::InputGuard guard = ldds::makeInputGuard("msckf_backend");  // guarded by m, as inputs
   bool stop = false;
-  auto reject = [&](const std::exception& e) {
-    std::lock_guard<std::mutex> lock(m);
-    ++bad_input;
-    std::cerr << "msckf_backend: dropped: " << e.what() << "\n";
-  };
   const std::string feat_topic = opt.topic(ldds::topic::kFeatures);
   ldds::Reader<lmsckf_msgs::msg::TrackedFeatures> rf(
       participant, feat_topic, opt.sensorQos(20),
       [&](const lmsckf_msgs::msg::TrackedFeatures& msg, const ldds::fdds::SampleInfo&) {
         status.countIn();
+        const std::string name = ldds::messageName(feat_topic, msg.header().stamp());
+        std::lock_guard<std::mutex> lock(m);
         try {
-          lmsckf::FeatureFrame f = ldds::fromFeaturesMsg(msg, feat_topic);
-          std::lock_guard<std::mutex> lock(m);
+          lmsckf::FeatureFrame f = ldds::fromFeaturesMsg(msg, name);
           const int64_t t = f.t_ns;
           if (!inputs.pushFrame(t, std::move(f))) status.countDrop();
           cv.notify_one();
         } catch (const lmsckf::InputError& e) {
-          reject(e);
+          guard.reject(e);
         }
       });
-  ldds::ImuBiasReaders<Inputs> imu_bias(participant, opt, use_bias, inputs, m, cv, status, reject);
+  ldds::ImuBiasReaders<Inputs> imu_bias(participant, opt, use_bias, inputs, guard, m, cv, status);
   status.setReadyCheck([&] { return rf.matched() > 0 && imu_bias.matched(); });
   status.setState("waiting");
   std::cerr << "msckf_backend: " << feat_topic << " + " << imu_bias.describe() << " -> " << out_odom.topicName()
@@ -146,7 +145,7 @@ int run(int argc, char** argv) {
       imu_bias.reportCounts(status);
       std::lock_guard<std::mutex> lock(m);
       status.setDetail("order_drops", std::to_string(inputs.drops()));
-      status.setDetail("bad_input", std::to_string(bad_input));
+      ldds::reportInputDrops(status, guard);
     }
   });
   ldds::waitForShutdown();
@@ -158,6 +157,7 @@ int run(int argc, char** argv) {
   worker.join();
   // Final totals for the last (alive=false) status.
   imu_bias.reportCounts(status);
+  ldds::reportInputDrops(status, guard);
   // Late planners and the listener must get everything that was published.
   out_odom.waitForAcknowledgments(std::chrono::milliseconds(500));
   status.stop();

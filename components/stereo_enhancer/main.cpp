@@ -12,8 +12,10 @@
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
-#include "dds/stereo_pairer.h"
+#include "dds/input_status.h"
 #include "enhance/stereo_enhancer.h"
+#include "pipeline/input_guard.h"
+#include "pipeline/stereo_pairer.h"
 
 namespace {
 namespace ldds = lmsckf::dds;
@@ -38,20 +40,24 @@ int run(int argc, char** argv) {
 
   std::mutex m;
   std::condition_variable cv;
-  ldds::StereoPairer pairer;
+  lmsckf::pipeline::StereoPairer pairer;
+  lmsckf::pipeline::InputGuard guard = ldds::makeInputGuard("stereo_enhancer");  // guarded by m
   std::deque<StereoImages> queue;
   const size_t kMaxQueue = 4;  // real time: drop the oldest rather than fall behind
-  uint64_t queue_drops = 0, bad_input = 0;
+  uint64_t queue_drops = 0;
   bool stop = false;
 
   auto onImage = [&](int cam, const std::string& topic) {
     return [&, cam, topic](const Image& msg, const ldds::fdds::SampleInfo&) {
       status.countIn();
+      const std::string name = ldds::messageName(topic, msg.header().stamp());
+      std::lock_guard<std::mutex> lock(m);
       try {
-        const int64_t t = ldds::fromTimeMsg(msg.header().stamp(), topic);
-        cv::Mat img = ldds::fromImageMsg(msg, topic, /*allow_empty=*/cam == 1);
-        std::lock_guard<std::mutex> lock(m);
+        const int64_t t = ldds::fromTimeMsg(msg.header().stamp(), name);
+        cv::Mat img = ldds::fromImageMsg(msg, name, /*allow_empty=*/cam == 1);
         if (auto pair = pairer.push(cam, t, std::move(img))) {
+          // No calibration here: any size; the tracker checks it.
+          if (!guard.acceptStereo(*pair, 0, 0, topic)) return;
           queue.push_back(std::move(*pair));
           while (queue.size() > kMaxQueue) {
             queue.pop_front();
@@ -61,9 +67,7 @@ int run(int argc, char** argv) {
           cv.notify_one();
         }
       } catch (const lmsckf::InputError& e) {
-        std::lock_guard<std::mutex> lock(m);
-        ++bad_input;
-        std::cerr << "stereo_enhancer: dropped: " << e.what() << "\n";
+        guard.reject(e);
       }
     };
   };
@@ -106,12 +110,13 @@ int run(int argc, char** argv) {
         status.setDetail("frames", std::to_string(frames));
         status.setDetail("time_ms", std::to_string(st.time_ms));
       } catch (const lmsckf::InputError& e) {
-        std::cerr << "stereo_enhancer: frame " << in.t_ns << " rejected: " << e.what() << "\n";
+        std::lock_guard<std::mutex> lock(m);
+        guard.reject(lmsckf::InputError("frame t_ns=" + std::to_string(in.t_ns), e.what(), e.fault()));
       }
       std::lock_guard<std::mutex> lock(m);
       status.setDetail("pair_drops", std::to_string(pairer.drops()));
       status.setDetail("queue_drops", std::to_string(queue_drops));
-      status.setDetail("bad_input", std::to_string(bad_input));
+      ldds::reportInputDrops(status, guard);
     }
   });
   ldds::waitForShutdown();

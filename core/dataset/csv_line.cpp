@@ -45,23 +45,24 @@ std::vector<std::string> split(const std::string& line, char sep) {
 }
 
 int64_t parseInt64(const std::string& field, const std::string& file, long line, const char* column) {
-  if (field.empty()) throw InputError(file, line, std::string("empty ") + column);
+  if (field.empty()) throw InputError(file, line, std::string("empty ") + column, InputFault::kMalformed);
   errno = 0;
   char* end = nullptr;
   const long long v = std::strtoll(field.c_str(), &end, 10);
   if (errno != 0 || end == field.c_str() || *end != '\0')
-    throw InputError(file, line, std::string("not an integer ") + column + ": '" + field + "'");
+    throw InputError(file, line, std::string("not an integer ") + column + ": '" + field + "'", InputFault::kMalformed);
   return static_cast<int64_t>(v);
 }
 
 double parseDouble(const std::string& field, const std::string& file, long line, const char* column) {
-  if (field.empty()) throw InputError(file, line, std::string("empty ") + column);
+  if (field.empty()) throw InputError(file, line, std::string("empty ") + column, InputFault::kMalformed);
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(field.c_str(), &end);
   if (errno == ERANGE || end == field.c_str() || *end != '\0')
-    throw InputError(file, line, std::string("not a number ") + column + ": '" + field + "'");
-  if (!std::isfinite(v)) throw InputError(file, line, std::string("non-finite ") + column + ": '" + field + "'");
+    throw InputError(file, line, std::string("not a number ") + column + ": '" + field + "'", InputFault::kMalformed);
+  if (!std::isfinite(v))
+    throw InputError(file, line, std::string("non-finite ") + column + ": '" + field + "'", InputFault::kNonFinite);
   return v;
 }
 

@@ -13,7 +13,8 @@ std::string trim(const std::string& s);
 bool isCommentOrBlank(const std::string& line);
 /// Splits on `sep` (',' for CSV); with sep == ' ' splits on any run of blanks.
 std::vector<std::string> split(const std::string& line, char sep);
-/// Whole-field parses; throw InputError(file, line, ...) naming the column.
+/// Whole-field parses; throw InputError(file, line, ...) naming the column,
+/// with fault kMalformed (empty, not a number) or kNonFinite (NaN, Inf).
 int64_t parseInt64(const std::string& field, const std::string& file, long line, const char* column);
 /// Decimal seconds ("1403715524.90714", "1.5e3") to integer nanoseconds,
 /// exact for plain decimals (a double alone loses ~100 ns at EuRoC epochs).

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/error.h"
+#include "common/input_check.h"
 #include "dataset/csv_line.h"
 
 namespace lmsckf {
@@ -27,7 +28,8 @@ bool ImuCsvReader::next(ImuSample& out) {
     if (f.size() != 7)
       throw InputError(file_, line_,
                        "expected 7 columns (t, gyro xyz, acc xyz), got " + std::to_string(f.size()) +
-                           (f.size() < 7 ? " (truncated row?)" : ""));
+                           (f.size() < 7 ? " (truncated row?)" : ""),
+                       InputFault::kMalformed);
     ImuSample s;
     s.t_ns = csv::parseInt64(f[0], file_, line_, "timestamp");
     static const char* kCols[6] = {"w_x", "w_y", "w_z", "a_x", "a_y", "a_z"};
@@ -35,36 +37,36 @@ bool ImuCsvReader::next(ImuSample& out) {
       s.gyro_radps(static_cast<int>(i)) = csv::parseDouble(f[1 + i], file_, line_, kCols[i]);
       s.acc_mps2(static_cast<int>(i)) = csv::parseDouble(f[4 + i], file_, line_, kCols[3 + i]);
     }
-    if (s.t_ns <= last_t_ns_)
-      throw InputError(
-          file_, line_,
-          "timestamp " + std::to_string(s.t_ns) + " does not increase (previous " + std::to_string(last_t_ns_) + ")");
+    // A rejected row leaves last_t_ns_ at the last accepted one: the next row is checked against it.
+    checkIncreasing(s.t_ns, last_t_ns_, file_, line_);
     last_t_ns_ = s.t_ns;
     out = s;
     return true;
   }
-  if (in_.bad()) throw InputError(file_, line_, "read error");
+  if (in_.bad() && !failed_) {
+    failed_ = true;  // reported once; the stream then ends
+    throw InputError(file_, line_, "read error");
+  }
   return false;
 }
 
 // ------------------------------------------------------------------- images
 cv::Mat loadMonoImage(const std::string& path, int expected_width, int expected_height) {
-  if (!fs::exists(path)) throw InputError(path, "image file missing");
+  if (!fs::exists(path)) throw InputError(path, "image file missing", InputFault::kUndecodable);
   cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (img.empty()) throw InputError(path, "cannot decode image (corrupt or not an image)");
+  if (img.empty()) throw InputError(path, "cannot decode image (corrupt or not an image)", InputFault::kUndecodable);
   if (img.depth() != CV_8U)
-    throw InputError(path, "expected 8-bit pixels (mono8), got depth " + std::to_string(img.depth()));
+    throw InputError(path, "expected 8-bit pixels (mono8), got depth " + std::to_string(img.depth()),
+                     InputFault::kWrongFormat);
   if (img.channels() == 3) {
     cv::Mat grey;
     cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
     img = grey;
   } else if (img.channels() != 1) {
-    throw InputError(path, "expected a mono8 image, got " + std::to_string(img.channels()) + " channels");
+    throw InputError(path, "expected a mono8 image, got " + std::to_string(img.channels()) + " channels",
+                     InputFault::kWrongFormat);
   }
-  if (expected_width > 0 && (img.cols != expected_width || img.rows != expected_height))
-    throw InputError(path, "image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
-                               ", calibration says " + std::to_string(expected_width) + "x" +
-                               std::to_string(expected_height));
+  checkMonoImage(img, expected_width, expected_height, path);
   return img;
 }
 

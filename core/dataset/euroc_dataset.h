@@ -39,7 +39,9 @@ struct StereoEntry {
 };
 
 /// Streams imu0/data.csv. Rejects, with file and line: wrong column count,
-/// non-numeric or non-finite fields, non-increasing timestamps.
+/// non-numeric or non-finite fields, non-increasing timestamps (InputError
+/// with the fault, common/error.h). A rejected row is consumed: the next
+/// next() reads the row after it, checked against the last accepted stamp.
 class ImuCsvReader {
  public:
   explicit ImuCsvReader(const std::string& csv_file);
@@ -52,10 +54,12 @@ class ImuCsvReader {
   std::ifstream in_;
   long line_ = 0;
   int64_t last_t_ns_ = INT64_MIN;
+  bool failed_ = false;  ///< a read error was reported
 };
 
 /// Reads one image (mono8 expected), checks it decodes and matches the
-/// calibration's size. Throws InputError naming the file.
+/// calibration's size. Throws InputError naming the file: kUndecodable
+/// (missing, truncated, not an image) or kWrongFormat (depth, channels, size).
 cv::Mat loadMonoImage(const std::string& path, int expected_width, int expected_height);
 
 class EurocDataset {
@@ -94,7 +98,10 @@ class EurocDataset {
 /// returns the IMU sample just before it: a real-time replay then decodes
 /// while it still waits for that sample's time, and publishes the frame on
 /// time instead of one PNG decode late. Events are unchanged; an image that
-/// cannot be read throws from the next() that would return its frame.
+/// cannot be read throws from the next() that would return its frame, a bad
+/// IMU row from the next() that reaches it. Either way the player has moved
+/// past the bad item: the caller may report it and call next() again (the
+/// frame, or the row, is then missing from the stream; nothing else changes).
 class EurocPlayer {
  public:
   struct Event {

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <utility>
+#include <vector>
 
 #include "common/error.h"
 #include "common/test_paths.h"
@@ -176,6 +178,62 @@ TEST_F(BadInput, UnsynchronizedStereoRowsArePairedWithinTolerance) {
   EXPECT_TRUE(pairs[0].cam1.has_value());
   EXPECT_FALSE(pairs[1].cam1.has_value());
   EXPECT_FALSE(pairs[2].cam1.has_value());
+}
+
+TEST_F(BadInput, ImuReaderNamesTheFaultOfABadRowAndGoesOnAfterIt) {
+  write("imu0/data.csv", std::string(kImuHeader) +
+                             "1000,0,0,0,0,0,9.81\n"
+                             "2000,nan,0,0,0,0,9.81\n"  // line 3: non-finite
+                             "1500,0,0,0,0,0,9.81\n"    // line 4: after 1000 (the NaN row did not count)
+                             "1500,0,0,0,0,0,9.81\n"    // line 5: duplicate of line 4
+                             "3000,0,0,0,0\n"           // line 6: truncated
+                             "4000,0,0,0,0,0,9.81\n");
+  ImuCsvReader r(path("imu0/data.csv"));
+  std::vector<int64_t> got;
+  std::vector<std::pair<InputFault, std::string>> errors;
+  ImuSample s;
+  for (;;) {
+    try {
+      if (!r.next(s)) break;
+      got.push_back(s.t_ns);
+    } catch (const InputError& e) {
+      errors.emplace_back(e.fault(), e.what());
+    }
+  }
+  EXPECT_EQ(got, (std::vector<int64_t>{1000, 1500, 4000}));
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_EQ(errors[0].first, InputFault::kNonFinite);
+  EXPECT_NE(errors[0].second.find("imu0/data.csv:3: non-finite w_x: 'nan'"), std::string::npos) << errors[0].second;
+  EXPECT_EQ(errors[1].first, InputFault::kOutOfOrder);
+  EXPECT_NE(errors[1].second.find("imu0/data.csv:5: timestamp 1500 does not increase (previous 1500)"),
+            std::string::npos)
+      << errors[1].second;
+  EXPECT_EQ(errors[2].first, InputFault::kMalformed);
+  EXPECT_NE(errors[2].second.find("imu0/data.csv:6: expected 7 columns"), std::string::npos) << errors[2].second;
+}
+
+TEST_F(BadInput, ImageErrorsCarryTheirFault) {
+  std::ofstream(path("cam0/data/1403715273262142976.png")) << "not a png at all";
+  try {
+    loadMonoImage(path("cam0/data/1403715273262142976.png"), 752, 480);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.fault(), InputFault::kUndecodable);
+  }
+  cv::imwrite(path("cam0/data/1403715273312143104.png"), cv::Mat(100, 120, CV_8UC1, cv::Scalar(7)));
+  try {
+    loadMonoImage(path("cam0/data/1403715273312143104.png"), 752, 480);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.fault(), InputFault::kWrongFormat);
+    EXPECT_NE(std::string(e.what()).find("image is 120x100, calibration says 752x480"), std::string::npos);
+  }
+  try {
+    EurocDataset::open((dir_ / "nope").string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.fault(), InputFault::kUnspecified);  // the whole input is unusable: not an item to drop
+  }
 }
 
 }  // namespace

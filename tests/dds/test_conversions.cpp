@@ -78,6 +78,7 @@ TEST(Conversions, BadImagesAreRejectedWithTheTopicInTheMessage) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("rt/cam0/image_raw"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("rgb8"), std::string::npos);
+    EXPECT_EQ(e.fault(), InputFault::kWrongFormat);  // the input policy drops and counts it as such
   }
   m = good;
   m.step(4);  // < width
@@ -111,7 +112,13 @@ TEST(Conversions, ImuRoundTripAndNanRejection) {
   EXPECT_THROW(fromImuMsg(bad, "rt/imu0"), InputError);
   bad = m;
   bad.linear_acceleration().z(std::numeric_limits<double>::infinity());
-  EXPECT_THROW(fromImuMsg(bad, "rt/imu0"), InputError);
+  try {
+    fromImuMsg(bad, "rt/imu0 stamp 1.000000000");
+    FAIL() << "Inf accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.fault(), InputFault::kNonFinite);
+    EXPECT_EQ(std::string(e.what()), "rt/imu0 stamp 1.000000000: linear_acceleration is not finite");
+  }
 }
 
 TEST(Conversions, FeaturesRoundTripExactly) {

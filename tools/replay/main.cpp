@@ -38,6 +38,8 @@
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
+#include "dds/input_status.h"
+#include "pipeline/input_guard.h"
 
 namespace {
 namespace ldds = lmsckf::dds;
@@ -151,6 +153,7 @@ int run(int argc, char** argv) {
   }
 
   uint64_t frames = 0, imu_count = 0, dropped = 0, late = 0, ack_timeouts = 0, missing_right = 0, skipped = 0;
+  lmsckf::pipeline::InputGuard guard = ldds::makeInputGuard("replay");
   const Clock::time_point t_start = Clock::now();
   const int64_t wall0_ns = ldds::wallNowNs();
   sensor_msgs::msg::Image msg0, msg1;
@@ -188,8 +191,10 @@ int run(int argc, char** argv) {
       try {
         have = player->next(ev);
       } catch (const lmsckf::InputError& e) {
-        // A missing or unreadable image: report and skip that frame.
-        std::cerr << "replay: skipped: " << e.what() << "\n";
+        // A bad IMU row or an unreadable image: dropped, counted and named as
+        // lmsckf_run does (the same input policy), so the graph gets the stream
+        // lmsckf_run processes. The player has moved past it.
+        guard.reject(e);
         ++skipped;
         continue;
       }
@@ -266,6 +271,7 @@ int run(int argc, char** argv) {
       static_cast<unsigned long long>(late), static_cast<unsigned long long>(ack_timeouts),
       interrupted ? " (interrupted)" : "");
   std::fflush(stdout);
+  if (guard.dropped() > 0) std::cerr << "replay: dropped inputs: " << guard.summary() << "\n";
   status.stop();
   if (!stop) ldds::requestShutdown();
   sig.join();

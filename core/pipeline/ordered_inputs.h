@@ -1,7 +1,7 @@
 #pragma once
 // Puts IMU samples, gyro-bias estimates and frames that arrive on separate
-// DDS topics (so in any relative order) back into the timestamp order in
-// which lmsckf_run (core/pipeline) feeds the cores:
+// streams (DDS topics, so in any relative order) back into the timestamp order
+// in which lmsckf_run (Pipeline) feeds the cores:
 //   every IMU sample with t <= t_frame, then the frame (with the latest bias
 //   estimate stamped <= t_frame), then later IMU samples.
 // A frame is released once an IMU sample stamped at or after it has arrived
@@ -14,19 +14,19 @@
 // regardless (end of stream, a dead producer). In lossless replay the replay
 // publishes one IMU sample past each frame before waiting, so the release
 // never depends on the timeout and the result equals the offline pipeline's.
-// Not thread-safe: the owner serializes access.
+// lmsckf_run's events come in this order already: it passes them through the
+// same queue (pipeline/ordered_run.h) so both sides apply one rule.
+// Not thread-safe: the owner serializes access (components/dds/wait_for_event.h).
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <deque>
-#include <mutex>
 #include <optional>
 #include <utility>
 
 #include "common/gyro_bias_estimate.h"
 #include "common/types.h"
 
-namespace lmsckf::dds {
+namespace lmsckf::pipeline {
 
 template <typename Frame>
 class OrderedInputs {
@@ -82,12 +82,16 @@ class OrderedInputs {
     return true;
   }
 
+  /// No more input will come (end of a recorded sequence): from now on pop()
+  /// releases every waiting frame (forced when it was not ready) and all IMU.
+  void endOfStream() { end_of_stream_ = true; }
+
   /// Next event in pipeline order, if one is ready now.
   bool pop(Event& out, Clock::time_point now = Clock::now()) {
     if (!frames_.empty()) {
       const Pending& f = frames_.front();
       if (!imu_.empty() && imu_.front().t_ns <= f.t_ns) return popImu(out);
-      const bool forced = now - f.arrived >= options_.max_wait;
+      const bool forced = end_of_stream_ || now - f.arrived >= options_.max_wait;
       if (!forced && !frameReady(f.t_ns)) return false;
       out.kind = Event::Kind::kFrame;
       out.t_ns = f.t_ns;
@@ -101,7 +105,7 @@ class OrderedInputs {
     }
     // No frame waiting: IMU is held (a frame older than it may still be in
     // flight on its own topic) unless the buffer overflows.
-    if (imu_.size() > options_.max_imu) return popImu(out);
+    if (end_of_stream_ ? !imu_.empty() : imu_.size() > options_.max_imu) return popImu(out);
     return false;
   }
   /// When the oldest waiting frame will be forced out (for timed waits).
@@ -157,27 +161,9 @@ class OrderedInputs {
   std::deque<GyroBiasEstimate> bias_;
   std::deque<Pending> frames_;
   std::optional<GyroBiasEstimate> last_bias_;
-  bool have_imu_ = false, have_frame_ = false, have_fed_imu_ = false;
+  bool have_imu_ = false, have_frame_ = false, have_fed_imu_ = false, end_of_stream_ = false;
   int64_t last_imu_t_ns_ = 0, last_frame_out_t_ns_ = 0, last_fed_imu_t_ns_ = 0;
   uint64_t drops_ = 0;
 };
 
-/// The consumer side of OrderedInputs in a component's worker thread: waits on
-/// `cv` (with `m` guarding `inputs` and `stop`) until an event is released
-/// (true, in `ev`) or `stop` is set (false). Wakes at the inputs' timeout
-/// deadline so that a frame whose IMU never comes is released by the timeout.
-template <typename Inputs>
-bool waitForEvent(Inputs& inputs, std::mutex& m, std::condition_variable& cv, const bool& stop,
-                  typename Inputs::Event& ev) {
-  std::unique_lock<std::mutex> lock(m);
-  for (;;) {
-    if (stop) return false;
-    if (inputs.pop(ev)) return true;
-    if (auto d = inputs.deadline())
-      cv.wait_until(lock, *d);
-    else
-      cv.wait(lock);
-  }
-}
-
-}  // namespace lmsckf::dds
+}  // namespace lmsckf::pipeline

@@ -1,4 +1,4 @@
-// OrderedInputs (components/dds/ordered_inputs.h): the order in which the
+// OrderedInputs (pipeline/ordered_inputs.h): the order in which the
 // tracker and backend feed their cores equals lmsckf_run's (IMU <= frame,
 // frame, later IMU), whatever order the three topics arrive in, and a frame
 // is released as soon as that order is certain (an IMU sample at its stamp),
@@ -8,9 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "dds/ordered_inputs.h"
+#include "pipeline/ordered_inputs.h"
+#include "pipeline/stereo_pairer.h"
 
-namespace lmsckf::dds {
+namespace lmsckf::pipeline {
 namespace {
 
 using Inputs = OrderedInputs<int>;
@@ -132,5 +133,52 @@ TEST(OrderedInputs, OutOfOrderSamplesAndFramesAreCountedDrops) {
   EXPECT_EQ(in.drops(), 3u);
 }
 
+TEST(OrderedInputs, EndOfStreamReleasesTheWaitingFrameAndTheRemainingImu) {
+  Inputs in(Inputs::Options{});
+  in.pushImu(imu(0));
+  in.pushFrame(3 * kMs, 1);
+  EXPECT_EQ(drain(in), (Tokens{"i0"}));  // no sample at or after 3 ms yet
+  in.endOfStream();
+  Inputs::Event ev;
+  ASSERT_TRUE(in.pop(ev, kEarly));
+  EXPECT_EQ(ev.kind, Inputs::Event::Kind::kFrame);
+  EXPECT_TRUE(ev.forced);  // released without its IMU sample, and says so
+  Inputs held(Inputs::Options{});
+  held.pushImu(imu(5 * kMs));
+  held.pushImu(imu(10 * kMs));
+  EXPECT_TRUE(drain(held).empty());  // IMU without a frame waiting is held ...
+  held.endOfStream();
+  EXPECT_EQ(drain(held), (Tokens{"i5", "i10"}));  // ... until the stream ends
+}
+
+TEST(StereoPairer, JoinsHalvesByStampInEitherOrderAndDropsHalvesThatCanNoLongerComplete) {
+  StereoPairer p;
+  const cv::Mat a(4, 6, CV_8UC1, cv::Scalar(1)), b(4, 6, CV_8UC1, cv::Scalar(2));
+  EXPECT_FALSE(p.push(1, 10 * kMs, b).has_value());
+  const auto first = p.push(0, 10 * kMs, a);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->t_ns, 10 * kMs);
+  EXPECT_EQ(first->cam0.at<uint8_t>(0, 0), 1);
+  EXPECT_EQ(first->cam1.at<uint8_t>(0, 0), 2);
+  // A left half at 20 ms whose right never comes, then a full pair at 30 ms: 20 ms is dropped.
+  EXPECT_FALSE(p.push(0, 20 * kMs, a).has_value());
+  EXPECT_FALSE(p.push(0, 30 * kMs, a).has_value());
+  const auto third = p.push(1, 30 * kMs, cv::Mat());  // "no right image"
+  ASSERT_TRUE(third.has_value());
+  EXPECT_FALSE(third->hasCam1());
+  EXPECT_EQ(p.drops(), 1u);
+  EXPECT_FALSE(p.push(1, 20 * kMs, b).has_value());  // older than the last pair: dropped
+  EXPECT_EQ(p.drops(), 2u);
+}
+
+TEST(StereoPairer, KeepsAtMostMaxPendingUnmatchedHalves) {
+  StereoPairer p(2);
+  const cv::Mat a(2, 2, CV_8UC1, cv::Scalar(0));
+  for (int k = 1; k <= 5; ++k) EXPECT_FALSE(p.push(0, k * kMs, a).has_value());
+  EXPECT_EQ(p.drops(), 3u);
+  EXPECT_TRUE(p.push(1, 5 * kMs, a).has_value());
+  EXPECT_EQ(p.drops(), 4u);  // the 4 ms half can no longer complete
+}
+
 }  // namespace
-}  // namespace lmsckf::dds
+}  // namespace lmsckf::pipeline

@@ -11,7 +11,7 @@
 
 #include "common/types.h"
 
-namespace lmsckf::dds {
+namespace lmsckf::pipeline {
 
 class StereoPairer {
  public:
@@ -60,4 +60,4 @@ class StereoPairer {
   uint64_t drops_ = 0;
 };
 
-}  // namespace lmsckf::dds
+}  // namespace lmsckf::pipeline
