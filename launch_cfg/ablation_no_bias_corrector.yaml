@@ -27,5 +27,5 @@ components:
   - name: replay
     exe: lmsckf_replay
     args: [--dataset, "${dataset}", --rate, "${rate}", --wait-for,
-           "stereo_enhancer,feature_tracker,msckf_backend"]
+           "stereo_enhancer,feature_tracker,msckf_backend,odom_listener"]
     ends_graph: true

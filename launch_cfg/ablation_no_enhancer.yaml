@@ -30,5 +30,5 @@ components:
   - name: replay
     exe: lmsckf_replay
     args: [--dataset, "${dataset}", --rate, "${rate}", --wait-for,
-           "gyro_bias_corrector,feature_tracker,msckf_backend"]
+           "gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener"]
     ends_graph: true

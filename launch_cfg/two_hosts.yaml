@@ -36,7 +36,7 @@ components:
     host: sensor
     exe: lmsckf_replay
     args: [--dataset, "${dataset}", --rate, "${rate}", --wait-for,
-           "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend"]
+           "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener"]
     ends_graph: true
   - name: stereo_enhancer
     host: sensor

@@ -1,6 +1,8 @@
 // The component graph as separate processes on one host:
-//  * lossless replay of a short synthetic clip through the four components
-//    gives the trajectory of lmsckf_run on the same clip (<= 1 mm per pose);
+//  * lossless replay of a short synthetic clip with bad items in it (a
+//    truncated PNG, a NaN gyro sample, an out-of-order IMU stamp) through the
+//    four components gives the trajectory of lmsckf_run on the same clip
+//    (<= 1 mm per pose): both drop the same items (pipeline/input_guard.h);
 //  * a listener that joins after the run still receives odometry
 //    (transient-local durability).
 // Every process gets this test's own domain id (from the pid) and the
@@ -14,6 +16,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <string>
@@ -74,10 +77,36 @@ class Graph : public ::testing::Test {
   std::vector<Child> children_;
 };
 
-TEST_F(Graph, LosslessReplayReproducesLmsckfRunAndLateListenerGetsOdometry) {
+/// Breaks three items of the clip: frame 20's cam0 PNG truncated, a NaN gyro
+/// sample at IMU data line 102, line 352 stamped 1 ms before line 351.
+void injectFaults(const std::string& clip) {
+  const fs::path mav0 = fs::path(clip) / "mav0";
+  std::vector<std::string> cam0, imu;
+  {
+    std::ifstream c(mav0 / "cam0" / "data.csv"), i(mav0 / "imu0" / "data.csv");
+    for (std::string l; std::getline(c, l);) cam0.push_back(l);
+    for (std::string l; std::getline(i, l);) imu.push_back(l);
+  }
+  const std::string png = (mav0 / "cam0" / "data" / cam0.at(21).substr(cam0.at(21).find(',') + 1)).string();
+  const std::string bytes = slurp(png);
+  std::ofstream(png, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  std::string& nan = imu.at(101);
+  const size_t c1 = nan.find(','), c2 = nan.find(',', c1 + 1);
+  nan = nan.substr(0, c1 + 1) + "nan" + nan.substr(c2);
+  const long long t_prev = std::stoll(imu.at(350).substr(0, imu.at(350).find(',')));
+  imu.at(351) = std::to_string(t_prev - 1'000'000) + imu.at(351).substr(imu.at(351).find(','));
+  std::ofstream out(mav0 / "imu0" / "data.csv", std::ios::trunc);
+  for (const auto& l : imu) out << l << "\n";
+}
+
+TEST_F(Graph, LosslessReplayWithBadInputsReproducesLmsckfRunAndLateListenerGetsOdometry) {
+  injectFaults(clip_);
   const std::string ref = (dir_ / "ref.tum").string();
   const std::string err = runReference(clip_, ref, (dir_ / "run.log").string());
   ASSERT_TRUE(err.empty()) << err;
+  const std::string run_log = slurp((dir_ / "run.log").string());
+  EXPECT_NE(run_log.find("dropped inputs: 3 (non_finite 1, out_of_order 1, undecodable 1)"), std::string::npos)
+      << run_log;
   const auto expected = readTum(ref);
   ASSERT_GT(expected.size(), 10u) << "lmsckf_run produced too few poses to compare";
 
@@ -90,12 +119,14 @@ TEST_F(Graph, LosslessReplayReproducesLmsckfRunAndLateListenerGetsOdometry) {
   const Child replay =
       spawn("lmsckf_replay",
             {"--domain", domain_, "--transport", "shm", "--dataset", clip_, "--rate", "lossless", "--wait-for",
-             "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend", "--no-progress"},
+             "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener", "--no-progress"},
             (dir_ / "replay.log").string());
   EXPECT_EQ(waitChild(replay, std::chrono::seconds(150)), 0) << slurp((dir_ / "replay.log").string());
   EXPECT_EQ(waitChild(listener, std::chrono::seconds(20)), 0) << slurp((dir_ / "listener.log").string());
   const std::string replay_log = slurp((dir_ / "replay.log").string());
   EXPECT_NE(replay_log.find("dropped 0"), std::string::npos) << replay_log;
+  EXPECT_NE(replay_log.find("dropped inputs: 3 (non_finite 1, out_of_order 1, undecodable 1)"), std::string::npos)
+      << replay_log;
 
   const auto actual = readTum(got);
   ASSERT_EQ(actual.size(), expected.size());

@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/statistics.h"
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
@@ -34,11 +35,9 @@
 namespace {
 namespace ldds = lmsckf::dds;
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
-  return v[i];
+/// Latency percentile `p` in [0, 100] (nearest rank, common/statistics.h); NaN when nothing arrived.
+double latencyPercentile(const std::vector<double>& v, double p) {
+  return lmsckf::percentile(v, p).value_or(NAN);
 }
 
 int run(int argc, char** argv) {
@@ -138,6 +137,18 @@ int run(int argc, char** argv) {
           cv.notify_all();
         }));
   }
+  // Announce readiness like a component: a lossless replay that waits for
+  // "odom_listener" (launch_cfg graphs) publishes nothing before every
+  // odometry reader here has matched its writer. Without that wait a listener
+  // that matches late gets only the last poses the transient-local history
+  // holds (StreamQos::estimate depth 10) and loses the ones before.
+  ldds::StatusReporter status(participant, opt);
+  status.setReadyCheck([&] {
+    for (const auto& r : readers)
+      if (r->matched() == 0) return false;
+    return true;
+  });
+  status.setState("waiting");
   if (!quiet) {
     std::cerr << "odom_listener: listening on";
     for (const auto& r : readers) std::cerr << " " << r->topicName();
@@ -170,7 +181,7 @@ int run(int argc, char** argv) {
           else
             std::fprintf(stderr, "odom_listener: %llu poses, %.1f Hz, latency p50 %.2f ms p99 %.2f ms\n",
                          static_cast<unsigned long long>(poses), static_cast<double>(window_poses),
-                         percentile(win, 0.5), percentile(win, 0.99));
+                         latencyPercentile(win, 50), latencyPercentile(win, 99));
           window_poses = 0;
         }
       }
@@ -178,6 +189,7 @@ int run(int argc, char** argv) {
   }
   if (!stop) ldds::requestShutdown();
   sig.join();
+  status.stop();  // its ready check reads `readers`
   readers.clear();
   stage_images.clear();
   stage_features.reset();
@@ -187,14 +199,14 @@ int run(int argc, char** argv) {
   if (!latency_ms.empty())
     std::printf(
         ", latency (image scheduled -> odometry received) p50 %.2f ms p90 %.2f ms p95 %.2f ms p99 %.2f ms max %.2f ms",
-        percentile(latency_ms, 0.5), percentile(latency_ms, 0.9), percentile(latency_ms, 0.95),
-        percentile(latency_ms, 0.99), percentile(latency_ms, 1.0));
+        latencyPercentile(latency_ms, 50), latencyPercentile(latency_ms, 90), latencyPercentile(latency_ms, 95),
+        latencyPercentile(latency_ms, 99), latencyPercentile(latency_ms, 100));
   std::printf("\n");
   for (const auto& [topic, v] : stage_ms)
     if (!v.empty())
       std::printf("odom_listener stage %s: %zu samples, latency p50 %.2f ms p90 %.2f ms p99 %.2f ms max %.2f ms\n",
-                  topic.c_str(), v.size(), percentile(v, 0.5), percentile(v, 0.9), percentile(v, 0.99),
-                  percentile(v, 1.0));
+                  topic.c_str(), v.size(), latencyPercentile(v, 50), latencyPercentile(v, 90), latencyPercentile(v, 99),
+                  latencyPercentile(v, 100));
   return 0;
 }
 
