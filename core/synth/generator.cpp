@@ -87,7 +87,9 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
     path.push_back(T_W_B * calib_.cam1.T_B_C.translation());
   }
   scene_ = Scene::build(path, cfg_.scene, static_cast<int>(textures_.size()), cfg_.seed);
-  light_ = LightProfile(LightPreset::forDifficulty(cfg_.difficulty), duration, cfg_.bright_lead_s, cfg_.seed);
+  light_ = cfg_.light.levels.empty()
+               ? LightProfile(LightPreset::forDifficulty(cfg_.difficulty), duration, cfg_.bright_lead_s, cfg_.seed)
+               : LightProfile(cfg_.light);
   rays_[0] = CameraRays::build(calib_.cam0.model, cfg_.sensor.vignetting_power);
   rays_[1] = CameraRays::build(calib_.cam1.model, cfg_.sensor.vignetting_power);
 
@@ -99,18 +101,47 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
   const size_t probes = std::min<size_t>(5, frame_stamps_.size());
   for (size_t p = 0; p < probes; ++p) {
     const size_t k = probes > 1 ? p * (frame_stamps_.size() - 1) / (probes - 1) : 0;
-    const Eigen::Isometry3d T = T_W_C(0, toSeconds(frame_stamps_[k]));
-    for (int v = 3; v < rays_[0].height; v += 8) {
-      for (int u = 3; u < rays_[0].width; u += 8) {
-        const size_t i = static_cast<size_t>(v) * rays_[0].width + u;
-        sum += rays_[0].vignette[i] *
-               r.shade(T.translation(), T.linear() * rays_[0].bearing_C[i].cast<double>(), rays_[0].spread_rad[i]);
-        ++count;
-      }
-    }
+    meterAccumulate(r, k, sum, count);
   }
   const double mean = count > 0 ? sum / static_cast<double>(count) : 0.0;
   radiance_scale_ = static_cast<float>(mean > 1e-9 ? cfg_.sensor.target_mean_dn / mean : 1.0);
+
+  if (cfg_.sensor.isEmva()) {
+    for (int c = 0; c < 2; ++c)
+      pattern_[c] = FixedPattern::build(cfg_.sensor, rays_[c].width, rays_[c].height,
+                                        deriveSeed(cfg_.seed, static_cast<uint64_t>(c) + 1, 0xF1ED));
+    const size_t n = frame_stamps_.size();
+    if (cfg_.sensor.ae.enabled) {
+      std::vector<double> metered(n);
+      for (size_t k = 0; k < n; ++k) metered[k] = meteredSignal(k);
+      const double frame_dt_s = kImuPerFrame * kImuStepNs * 1e-9;
+      exposure_ = runAutoExposure(
+          cfg_.sensor.ae, cfg_.sensor.exposure_ms, cfg_.sensor.max_exposure_ms, cfg_.sensor.black_level_dn, frame_dt_s,
+          n, [&](size_t k, const FrameExposure& x) { return emvaMeanGrey(cfg_.sensor, metered[k], x); });
+    } else {
+      exposure_.assign(n, FrameExposure{cfg_.sensor.exposure_ms, cfg_.sensor.gain});
+    }
+  }
+}
+
+void SyntheticWorld::meterAccumulate(const Renderer& r, size_t k, double& sum, size_t& count) const {
+  const Eigen::Isometry3d T = T_W_C(0, toSeconds(frame_stamps_[k]));
+  for (int v = 3; v < rays_[0].height; v += 8) {
+    for (int u = 3; u < rays_[0].width; u += 8) {
+      const size_t i = static_cast<size_t>(v) * rays_[0].width + u;
+      sum += rays_[0].vignette[i] *
+             r.shade(T.translation(), T.linear() * rays_[0].bearing_C[i].cast<double>(), rays_[0].spread_rad[i]);
+      ++count;
+    }
+  }
+}
+
+double SyntheticWorld::meteredSignal(size_t k) const {
+  const Renderer r(scene_, textures_);
+  double sum = 0.0;
+  size_t count = 0;
+  meterAccumulate(r, k, sum, count);
+  return count > 0 ? radiance_scale_ * illumination(k) * sum / static_cast<double>(count) : 0.0;
 }
 
 const std::vector<SynthImuSample>& SyntheticWorld::imuSamples() const {
@@ -122,18 +153,27 @@ Eigen::Isometry3d SyntheticWorld::T_W_C(int cam, double t_s) const {
 }
 
 double SyntheticWorld::exposureMs(size_t k) const {
+  if (cfg_.sensor.isEmva()) return exposure_.at(k).exposure_ms;
   const double e0 = cfg_.sensor.exposure_ms;
   if (!cfg_.blur) return e0;
   // Auto-exposure: lengthen the exposure as the light drops, up to the cap.
   return std::clamp(e0 * light_.base() / std::max(illumination(k), 1e-3), e0, cfg_.sensor.max_exposure_ms);
 }
 
+double SyntheticWorld::gain(size_t k) const {
+  return cfg_.sensor.isEmva() ? exposure_.at(k).gain : cfg_.sensor.gain;
+}
+
+int SyntheticWorld::subframes(size_t k) const {
+  if (!cfg_.blur) return 1;
+  return std::clamp(static_cast<int>(std::ceil(exposureMs(k) / cfg_.sensor.exposure_ms - 1e-6)), 1,
+                    cfg_.blur_subframes_max);
+}
+
 void SyntheticWorld::renderCamera(int cam, size_t k, cv::Mat& signal) const {
   const Renderer r(scene_, textures_);
   const double exp_ms = exposureMs(k);
-  const int sub = cfg_.blur ? std::clamp(static_cast<int>(std::ceil(exp_ms / cfg_.sensor.exposure_ms - 1e-6)), 1,
-                                         cfg_.blur_subframes_max)
-                            : 1;
+  const int sub = subframes(k);
   const float scale = static_cast<float>(radiance_scale_ * illumination(k) * exp_ms / cfg_.sensor.exposure_ms);
   const double t_mid = toSeconds(frame_stamps_.at(k));
   for (int i = 0; i < sub; ++i) {
@@ -147,10 +187,18 @@ StereoImages SyntheticWorld::renderStereo(size_t k) const {
   StereoImages st;
   st.t_ns = frame_stamps_.at(k);
   cv::Mat signal;
+  const uint64_t seed0 = deriveSeed(cfg_.seed, 2 * k + 1, 0xCA0), seed1 = deriveSeed(cfg_.seed, 2 * k + 2, 0xCA1);
+  if (cfg_.sensor.isEmva()) {
+    renderCamera(0, k, signal);
+    st.cam0 = applySensorEmva(signal, cfg_.sensor, pattern_[0], exposure_.at(k), seed0);
+    renderCamera(1, k, signal);
+    st.cam1 = applySensorEmva(signal, cfg_.sensor, pattern_[1], exposure_.at(k), seed1);
+    return st;
+  }
   renderCamera(0, k, signal);
-  st.cam0 = applySensor(signal, cfg_.sensor, deriveSeed(cfg_.seed, 2 * k + 1, 0xCA0));
+  st.cam0 = applySensor(signal, cfg_.sensor, seed0);
   renderCamera(1, k, signal);
-  st.cam1 = applySensor(signal, cfg_.sensor, deriveSeed(cfg_.seed, 2 * k + 2, 0xCA1));
+  st.cam1 = applySensor(signal, cfg_.sensor, seed1);
   return st;
 }
 
@@ -301,7 +349,10 @@ GenerateSummary generate(const SynthConfig& cfg, const std::string& out_dir, con
 
   {
     std::ofstream c0(mav0 / "cam0/data.csv"), c1(mav0 / "cam1/data.csv"), lp(mav0 / "light_profile.csv");
-    if (!c0 || !c1 || !lp) throw InputError(mav0.string(), "cannot write data.csv / light_profile.csv");
+    std::ofstream ex(mav0 / "exposure.csv");
+    if (!c0 || !c1 || !lp || !ex)
+      throw InputError(mav0.string(), "cannot write data.csv / light_profile.csv / exposure.csv");
+    ex << "#timestamp [ns],exposure_ms,analog_gain,illumination_factor,subframes\n";
     c0 << "#timestamp [ns],filename\n";
     c1 << "#timestamp [ns],filename\n";
     lp << "#timestamp [ns],illumination_factor,mean_grey_cam0,mean_grey_cam1\n";
@@ -312,6 +363,9 @@ GenerateSummary generate(const SynthConfig& cfg, const std::string& out_dir, con
       c1 << t << ',' << t << ".png\n";
       std::snprintf(buf, sizeof(buf), "%lld,%.6f,%.3f,%.3f\n", t, world.illumination(k), mean0[k], mean1[k]);
       lp << buf;
+      std::snprintf(buf, sizeof(buf), "%lld,%.4f,%.4f,%.6f,%d\n", t, world.exposureMs(k), world.gain(k),
+                    world.illumination(k), world.subframes(k));
+      ex << buf;
     }
   }
 

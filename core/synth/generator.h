@@ -5,6 +5,7 @@
 //   mav0/imu0/{data.csv, sensor.yaml}                        200 Hz
 //   mav0/state_groundtruth_estimate0/data.csv                200 Hz, 17 columns, true biases
 //   mav0/body.yaml, mav0/light_profile.csv                   per frame: stamp, factor, mean grey
+//   mav0/exposure.csv                                        per frame: stamp, exposure, gain, factor, sub-frames
 // Camera stamps coincide with every 10th IMU stamp, like EuRoC. A camera
 // stamp is the middle of its exposure.
 #include <Eigen/Core>
@@ -50,9 +51,17 @@ class SyntheticWorld {
 
   /// Pose of camera `cam` (0/1) in the world at trajectory time t_s: T_W_C = T_W_B * T_B_C.
   Eigen::Isometry3d T_W_C(int cam, double t_s) const;
-  /// Illumination factor and exposure (ms) of frame k.
+  /// Illumination factor, exposure (ms), analog gain and number of rendered
+  /// sub-frames (motion blur) of frame k.
   double illumination(size_t k) const { return light_.factor(toSeconds(frame_stamps_.at(k))); }
   double exposureMs(size_t k) const;
+  double gain(size_t k) const;
+  int subframes(size_t k) const;
+  /// Mean noise-free signal of cam0 at frame k (DN at unit gain, nominal
+  /// exposure, this frame's light) on a sparse pixel grid: what auto-exposure meters.
+  double meteredSignal(size_t k) const;
+  /// Fixed-pattern noise of camera `cam` (emva1288; zero pattern otherwise).
+  const FixedPattern& fixedPattern(int cam) const { return pattern_[cam]; }
   /// Frame k of the sequence, sensor noise applied (deterministic per seed and k).
   StereoImages renderStereo(size_t k) const;
   /// Noise-free radiance image (DN units at unit gain) of camera `cam` at t_ns
@@ -65,6 +74,8 @@ class SyntheticWorld {
 
  private:
   void renderCamera(int cam, size_t k, cv::Mat& signal) const;
+  /// Adds the vignetted radiance of cam0's sparse grid at frame k to sum/count.
+  void meterAccumulate(const Renderer& r, size_t k, double& sum, size_t& count) const;
   SynthConfig cfg_;
   StereoCalibration calib_;
   SplineTrajectory traj_;
@@ -75,6 +86,8 @@ class SyntheticWorld {
   std::vector<int64_t> imu_stamps_, frame_stamps_;
   std::vector<SynthImuSample> imu_;
   float radiance_scale_ = 1.0f;
+  FixedPattern pattern_[2];
+  std::vector<FrameExposure> exposure_;  // emva1288: per frame, from auto-exposure
 };
 
 struct GenerateSummary {

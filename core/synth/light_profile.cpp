@@ -8,6 +8,11 @@
 
 namespace lmsckf::synth {
 
+const std::vector<std::string>& difficultyNames() {
+  static const std::vector<std::string> names = {"none", "easy", "medium", "difficult", "dark"};
+  return names;
+}
+
 LightPreset LightPreset::forDifficulty(const std::string& d) {
   LightPreset p;
   if (d == "none") return p;
@@ -20,8 +25,13 @@ LightPreset LightPreset::forDifficulty(const std::string& d) {
   } else if (d == "difficult") {
     p.base = 0.8, p.dark_share = 0.45, p.level_min = 0.04, p.level_max = 0.08;
     p.plateau_min_s = 2.5, p.plateau_max_s = 5.0, p.ramp_s = 0.4;
+  } else if (d == "dark") {
+    // Long dark stays (a front end must keep tracking, not wait for the light)
+    // entered and left slowly.
+    p.base = 0.8, p.dark_share = 0.65, p.level_min = 0.03, p.level_max = 0.08;
+    p.plateau_min_s = 10.0, p.plateau_max_s = 16.0, p.ramp_s = 2.5;
   } else {
-    throw InputError("difficulty", "unknown preset '" + d + "' (use none, easy, medium or difficult)");
+    throw InputError("difficulty", "unknown preset '" + d + "' (use none, easy, medium, difficult or dark)");
   }
   return p;
 }
@@ -45,7 +55,21 @@ LightProfile::LightProfile(const LightPreset& preset, double duration_s, double 
   }
 }
 
+LightProfile::LightProfile(const LightStaircase& staircase) : staircase_(staircase) {
+  if (staircase_.levels.empty()) throw InputError("light.staircase", "needs at least one level");
+  base_ = staircase_.levels.front();
+}
+
 double LightProfile::factor(double t_s) const {
+  if (!staircase_.levels.empty()) {
+    const std::vector<double>& l = staircase_.levels;
+    const double steps = std::floor(std::max(t_s, 0.0) / staircase_.step_s);
+    const size_t i = static_cast<size_t>(std::min(steps, static_cast<double>(l.size() - 1)));
+    const double into = t_s - static_cast<double>(i) * staircase_.step_s;
+    if (i == 0 || into >= staircase_.ramp_s) return l[i];
+    const double w = 0.5 - 0.5 * std::cos(M_PI * into / staircase_.ramp_s);
+    return std::exp(std::log(l[i - 1]) + w * (std::log(l[i]) - std::log(l[i - 1])));
+  }
   const double f = 1.0;
   for (const DarkEpisode& e : episodes_) {
     if (t_s < e.start_s || t_s > e.end()) continue;

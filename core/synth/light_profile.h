@@ -1,7 +1,8 @@
 #pragma once
 // Global illumination over time: bright, with dark episodes (smooth ramp
 // down, plateau, ramp up) whose share of time and depth follow a difficulty
-// preset, like EuRoC's easy / medium / difficult levels.
+// preset, like EuRoC's easy / medium / difficult levels (plus `dark`: long
+// plateaus down to 3 %); or a staircase of levels for a light sweep.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,7 +15,19 @@ struct LightPreset {
   double level_min = 0.1, level_max = 0.15;  ///< plateau factor range
   double plateau_min_s = 2.0, plateau_max_s = 4.0;
   double ramp_s = 0.8;                                              ///< duration of each ramp
-  static LightPreset forDifficulty(const std::string& difficulty);  ///< none|easy|medium|difficult
+  static LightPreset forDifficulty(const std::string& difficulty);  ///< one of difficultyNames()
+};
+
+/// none, easy, medium, difficult, dark.
+const std::vector<std::string>& difficultyNames();
+
+/// A light sweep: level i (factor) held from i * step_s to (i + 1) * step_s,
+/// the last level to the end; each step begins with a ramp of ramp_s (cosine
+/// in log-light) from the previous level.
+struct LightStaircase {
+  std::vector<double> levels;  ///< empty: no staircase (the difficulty preset applies)
+  double step_s = 6.0;
+  double ramp_s = 0.5;
 };
 
 struct DarkEpisode {
@@ -30,6 +43,8 @@ class LightProfile {
   LightProfile() = default;
   /// Episodes over [0, duration_s], none before `bright_lead_s` (initialization).
   LightProfile(const LightPreset& preset, double duration_s, double bright_lead_s, uint64_t seed);
+  /// A staircase (no episodes); base() is its first level.
+  explicit LightProfile(const LightStaircase& staircase);
   /// Illumination factor at t_s (1 = normal light).
   double factor(double t_s) const;
   const std::vector<DarkEpisode>& episodes() const { return episodes_; }
@@ -38,6 +53,7 @@ class LightProfile {
  private:
   double base_ = 1.0;
   std::vector<DarkEpisode> episodes_;
+  LightStaircase staircase_;
 };
 
 }  // namespace lmsckf::synth

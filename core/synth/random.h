@@ -120,4 +120,26 @@ class Xoshiro256 {
   uint64_t s_[4];
 };
 
+/// Per-pixel standard normals: FastNormalTable fed 16 bits at a time from one
+/// xoshiro256** draw (four samples per draw), plus uniform draws.
+class PixelNoise {
+ public:
+  explicit PixelNoise(uint64_t seed) : eng_(seed) {}
+  double gauss() {
+    if (left_ == 0) bits_ = eng_(), left_ = 4;
+    --left_;
+    const uint32_t b = static_cast<uint32_t>(bits_ & 0xFFFFu);
+    bits_ >>= 16;
+    return static_cast<double>(normal_(b));
+  }
+  /// Uniform in [0, 1) from a fresh draw (the buffered bits are kept for gauss()).
+  double uniform() { return toUnit(eng_()); }
+
+ private:
+  Xoshiro256 eng_;
+  const FastNormalTable& normal_ = FastNormalTable::instance();
+  uint64_t bits_ = 0;
+  int left_ = 0;
+};
+
 }  // namespace lmsckf::synth

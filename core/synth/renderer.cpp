@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "synth/random.h"
-
 namespace lmsckf::synth {
 
 CameraRays CameraRays::build(const CameraModel& cam, double vignetting_power) {
@@ -80,34 +78,6 @@ void Renderer::render(const CameraRays& rays, const Eigen::Isometry3d& T_W_C, fl
       row[u] = accumulate ? row[u] + weight * val : weight * val;
     }
   }
-}
-
-cv::Mat applySensor(const cv::Mat& signal_dn, const SensorConfig& cfg, uint64_t seed) {
-  cv::Mat out(signal_dn.rows, signal_dn.cols, CV_8UC1);
-  Xoshiro256 eng(seed);
-  const FastNormalTable& normal = FastNormalTable::instance();
-  uint64_t bits = 0;
-  int left = 0;
-  auto gauss = [&]() {
-    if (left == 0) bits = eng(), left = 4;
-    --left;
-    const uint32_t b = static_cast<uint32_t>(bits & 0xFFFFu);
-    bits >>= 16;
-    return static_cast<double>(normal(b));
-  };
-  const double e_per_dn = cfg.full_well_e / 255.0;
-  const double dn_per_e = cfg.gain / e_per_dn;
-  for (int v = 0; v < signal_dn.rows; ++v) {
-    const float* in = signal_dn.ptr<float>(v);
-    uint8_t* o = out.ptr<uint8_t>(v);
-    for (int u = 0; u < signal_dn.cols; ++u) {
-      double e = std::max(0.0, static_cast<double>(in[u])) * e_per_dn;
-      if (cfg.noise) e += std::sqrt(e) * gauss() + cfg.read_noise_e * gauss();
-      const double dn = e * dn_per_e + cfg.black_level_dn;
-      o[u] = static_cast<uint8_t>(std::clamp(std::lround(dn), 0L, 255L));
-    }
-  }
-  return out;
 }
 
 }  // namespace lmsckf::synth

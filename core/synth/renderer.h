@@ -1,14 +1,11 @@
 #pragma once
-// Ray-casting renderer and camera sensor model.
+// Ray-casting renderer.
 //
 // Rays: one per pixel centre through the real radial-tangential (or
 // equidistant) model, precomputed once per camera (CameraModel::unproject),
 // with the angular pixel footprint (for mip-map level selection) and the
-// natural vignetting cos^k of the ray angle.
-//
-// Sensor (per pixel, in this order): electrons = signal_dn * e_per_dn;
-// photon shot noise (Gaussian approximation of Poisson, sigma = sqrt(e));
-// read noise; analog gain; black level; rounding to 8 bit with clipping.
+// natural vignetting cos^k of the ray angle. The sensor models are in
+// sensor_model.h.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -17,6 +14,7 @@
 
 #include "dataset/camera_model.h"
 #include "synth/scene.h"
+#include "synth/sensor_model.h"
 #include "synth/texture.h"
 
 namespace lmsckf::synth {
@@ -28,18 +26,6 @@ struct CameraRays {
   std::vector<float> vignette;                    ///< cos(theta)^power
   double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;  ///< span of x/z and y/z over all rays (frustum)
   static CameraRays build(const CameraModel& cam, double vignetting_power);
-};
-
-struct SensorConfig {
-  double target_mean_dn = 110.0;  ///< mean grey of a normally lit frame (sets the radiance scale)
-  double full_well_e = 6000.0;    ///< electrons at DN 255 at unit gain
-  double read_noise_e = 5.0;      ///< electrons RMS
-  double gain = 1.0;              ///< analog gain
-  double black_level_dn = 1.0;
-  double exposure_ms = 5.0;       ///< nominal exposure in normal light
-  double max_exposure_ms = 20.0;  ///< longest exposure (auto-exposure in the dark, with blur)
-  double vignetting_power = 2.0;
-  bool noise = true;
 };
 
 class Renderer {
@@ -58,9 +44,5 @@ class Renderer {
   const Scene* scene_;
   const TextureBank* textures_;
 };
-
-/// Converts signal (mean DN at unit gain, CV_32F) to an 8-bit image with the
-/// sensor's noise; deterministic for a given `seed`.
-cv::Mat applySensor(const cv::Mat& signal_dn, const SensorConfig& cfg, uint64_t seed);
 
 }  // namespace lmsckf::synth

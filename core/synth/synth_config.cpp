@@ -1,6 +1,11 @@
 #include "synth/synth_config.h"
 
+#include <algorithm>
+#include <filesystem>
+
 #include "synth/builtin_trajectories.h"
+#include "synth/sensor_profile.h"
+#include "synth/texture.h"
 
 #ifndef LMSCKF_SYNTH_TEXTURES_DIR
 #define LMSCKF_SYNTH_TEXTURES_DIR ""
@@ -12,14 +17,30 @@ std::string defaultTexturesDir() {
   return LMSCKF_SYNTH_TEXTURES_DIR;
 }
 
-SynthConfig SynthConfig::fromYaml(const ConfigNode& n) {
+SynthConfig SynthConfig::fromYaml(const ConfigNode& n, const std::string& profile) {
   SynthConfig c;
+  n.read("sensor_profile", c.sensor_profile);
+  if (!profile.empty()) c.sensor_profile = profile;
+  if (!c.sensor_profile.empty()) {
+    if (std::find(sensorProfileNames().begin(), sensorProfileNames().end(), c.sensor_profile) ==
+        sensorProfileNames().end())
+      n.fail("sensor_profile", "unknown profile '" + c.sensor_profile + "' (use mt9v034 or heldout)");
+    applySensorProfile(c.sensor_profile, c.sensor, c.blur);
+  }
   n.read("traj_file", c.traj_file);
   n.readChoice("builtin", c.builtin, builtinTrajectoryNames());
   n.readInRange("start_s", c.start_s, 0.0, 1e6);
   n.readInRange("duration_s", c.duration_s, -1.0, 1e6);
   n.readInRange("knot_dt_s", c.knot_dt_s, 0.01, 1.0);
-  n.readChoice("difficulty", c.difficulty, {"none", "easy", "medium", "difficult"});
+  n.readChoice("difficulty", c.difficulty, difficultyNames());
+  const ConfigNode li = n.child("light");
+  li.read("staircase", c.light.levels);
+  for (double l : c.light.levels)
+    if (!(l > 0.0 && l <= 10.0)) li.fail("staircase", "levels must be in (0, 10], got " + std::to_string(l));
+  li.readInRange("step_s", c.light.step_s, 0.05, 1e6);
+  li.readInRange("ramp_s", c.light.ramp_s, 0.0, 1e6);
+  if (c.light.ramp_s > c.light.step_s) li.fail("ramp_s", "must not exceed step_s");
+  li.finish();
   n.readInRange("bright_lead_s", c.bright_lead_s, 0.0, 1e6);
   n.read("seed", c.seed);
   n.read("blur", c.blur);
@@ -56,6 +77,31 @@ SynthConfig SynthConfig::fromYaml(const ConfigNode& n) {
   sc.finish();
 
   const ConfigNode se = n.child("sensor");
+  se.readChoice("model", c.sensor.model, {"legacy", "emva1288"});
+  // Keys the legacy model ignores: an error, not a silent no-op.
+  if (!c.sensor.isEmva())
+    for (const char* k : {"dark_current_eps", "dsnu_e", "column_fpn_e", "prnu", "row_noise_e", "adc_noise_dn", "ae"})
+      if (se.has(k)) se.fail(k, "is used only by sensor.model emva1288 (or a sensor_profile)");
+  se.readInRange("dark_current_eps", c.sensor.dark_current_eps, 0.0, 1e6);
+  se.readInRange("dsnu_e", c.sensor.dsnu_e, 0.0, 1e4);
+  se.readInRange("column_fpn_e", c.sensor.column_fpn_e, 0.0, 1e4);
+  se.readInRange("prnu", c.sensor.prnu, 0.0, 0.5);
+  se.readInRange("row_noise_e", c.sensor.row_noise_e, 0.0, 1e4);
+  se.readInRange("adc_noise_dn", c.sensor.adc_noise_dn, 0.0, 50.0);
+  const ConfigNode ae = se.child("ae");
+  ae.read("enabled", c.sensor.ae.enabled);
+  ae.readInRange("target_mean_dn", c.sensor.ae.target_mean_dn, 5.0, 250.0);
+  ae.readInRange("tau_s", c.sensor.ae.tau_s, 0.0, 100.0);
+  ae.readInRange("delay_frames", c.sensor.ae.delay_frames, 1, 100);
+  ae.read("gain_steps", c.sensor.ae.gain_steps);
+  if (c.sensor.ae.gain_steps.empty()) ae.fail("gain_steps", "needs at least one gain");
+  for (size_t i = 0; i < c.sensor.ae.gain_steps.size(); ++i) {
+    const double g = c.sensor.ae.gain_steps[i];
+    if (!(g >= 0.1 && g <= 64.0)) ae.fail("gain_steps", "gains must be in [0.1, 64], got " + std::to_string(g));
+    if (i > 0 && !(g > c.sensor.ae.gain_steps[i - 1])) ae.fail("gain_steps", "must be strictly ascending");
+  }
+  ae.readInRange("min_exposure_ms", c.sensor.ae.min_exposure_ms, 0.001, 1000.0);
+  ae.finish();
   se.readInRange("target_mean_dn", c.sensor.target_mean_dn, 1.0, 250.0);
   se.readInRange("full_well_e", c.sensor.full_well_e, 100.0, 1e6);
   se.readInRange("read_noise_e", c.sensor.read_noise_e, 0.0, 1000.0);
@@ -77,6 +123,48 @@ void SynthConfig::validate() const {
   if (imu.acc_bias_min_mps2 > imu.acc_bias_max_mps2) throw ConfigError("imu.acc_bias_min_mps2 > max");
   if (sensor.max_exposure_ms < sensor.exposure_ms) throw ConfigError("sensor.max_exposure_ms < exposure_ms");
   if (threads < 1) throw ConfigError("threads must be >= 1");
+  if (std::find(difficultyNames().begin(), difficultyNames().end(), difficulty) == difficultyNames().end())
+    throw ConfigError("difficulty: unknown preset '" + difficulty + "' (use none, easy, medium, difficult or dark)");
+  if (sensor.model != "legacy" && sensor.model != "emva1288")
+    throw ConfigError("sensor.model: unknown model '" + sensor.model + "' (use legacy or emva1288)");
+  if (sensor.isEmva()) {
+    if (sensor.ae.gain_steps.empty()) throw ConfigError("sensor.ae.gain_steps needs at least one gain");
+    if (sensor.ae.min_exposure_ms > sensor.max_exposure_ms)
+      throw ConfigError("sensor.ae.min_exposure_ms > sensor.max_exposure_ms");
+  }
+  for (double l : light.levels)
+    if (!(l > 0.0)) throw ConfigError("light.staircase: levels must be > 0");
+  if (!light.levels.empty() && !(light.step_s > 0.0)) throw ConfigError("light.step_s must be > 0");
+}
+
+std::vector<std::string> SynthConfig::familyWarnings() const {
+  std::vector<std::string> w;
+  const std::string family = profileFamily(sensor_profile);
+  if (family.empty()) return w;
+  const std::vector<std::string>& held = heldoutTextureNames();
+  size_t n_held = 0, n_other = 0;
+  for (const std::string& f : textureFiles(textures_dir.empty() ? defaultTexturesDir() : textures_dir)) {
+    const std::string name = std::filesystem::path(f).filename().string();
+    (std::find(held.begin(), held.end(), name) != held.end() ? n_held : n_other)++;
+  }
+  if (family == "report") {
+    if (seed < 1000)
+      w.push_back("sensor_profile heldout (report family) with seed " + std::to_string(seed) +
+                  " < 1000: seeds 1-999 belong to the tuning family");
+    if (n_other > 0)
+      w.push_back("sensor_profile heldout (report family) with " + std::to_string(n_other) +
+                  " texture(s) that are not held-out photographs (use --textures with only " +
+                  "../shared/data/textures/{opencv,skimage}/{aero1,graf1,starry_night,astronaut,camera,chelsea,coffee,"
+                  "rocket})");
+  } else {
+    if (seed >= 1000)
+      w.push_back("sensor_profile mt9v034 (tuning family) with seed " + std::to_string(seed) +
+                  " >= 1000: seeds >= 1000 belong to the report family");
+    if (n_held > 0)
+      w.push_back("sensor_profile mt9v034 (tuning family) with " + std::to_string(n_held) +
+                  " held-out photograph(s): tune on the repository's textures only");
+  }
+  return w;
 }
 
 }  // namespace lmsckf::synth

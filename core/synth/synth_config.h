@@ -3,12 +3,14 @@
 // clip with the real EuRoC calibration and medium difficulty.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "common/config.h"
 #include "synth/imu_synth.h"
 #include "synth/light_profile.h"
 #include "synth/renderer.h"
 #include "synth/scene.h"
+#include "synth/sensor_model.h"
 
 namespace lmsckf::synth {
 
@@ -20,26 +22,37 @@ struct SynthConfig {
   double duration_s = 10.0;      ///< window length (<= 0: to the end of the file)
   double knot_dt_s = 0.1;        ///< spline knot spacing (smoothing of a real trajectory)
 
-  std::string difficulty = "medium";  ///< none | easy | medium | difficult
+  std::string difficulty = "medium";  ///< none | easy | medium | difficult | dark
+  LightStaircase light;               ///< `light:` map; a non-empty staircase replaces the difficulty's episodes
   double bright_lead_s = 2.0;         ///< no dark episode before this time (filter initialization)
   uint64_t seed = 1;
   bool blur = false;           ///< longer exposure (auto-exposure) in the dark -> motion blur
   int blur_subframes_max = 6;  ///< renders averaged over the longest exposure
 
   std::string calib_dir;     ///< EuRoC folder (or mav0) with sensor.yaml files; empty = embedded EuRoC
-  std::string textures_dir;  ///< photos for the surfaces; empty = the repository's tools/synth/textures
+  std::string textures_dir;  ///< photos: folders and/or image files separated by ':'; empty = tools/synth/textures
   int threads = 2;           ///< render threads
   bool force = false;        ///< allow writing into a non-empty output folder (replaces its mav0)
   int png_compression = 1;   ///< 0..9 (1: fast, about 1.4x larger than 9)
+
+  /// "" (the `sensor` keys alone) | mt9v034 | heldout: sets every `sensor` key and `blur`
+  /// first; keys given beside it override the profile's values.
+  std::string sensor_profile;
 
   ImuNoiseConfig imu;
   SceneConfig scene;
   SensorConfig sensor;
 
-  /// Reads every field above (nested maps `imu`, `scene`, `sensor`); unknown keys are errors.
-  static SynthConfig fromYaml(const ConfigNode& node);
+  /// Reads every field above (nested maps `light`, `imu`, `scene`, `sensor`,
+  /// `sensor.ae`); unknown keys are errors. A non-empty `profile` replaces the
+  /// YAML's `sensor_profile` (the command line's --sensor-profile).
+  static SynthConfig fromYaml(const ConfigNode& node, const std::string& profile = "");
   /// Throws ConfigError for inconsistent values.
   void validate() const;
+  /// Breaches of the family rule (sensor_profile.h): held-out profile with a
+  /// tuning seed or the repository's textures, tuning profile with a held-out
+  /// seed or photograph. Empty when none (or no profile).
+  std::vector<std::string> familyWarnings() const;
 };
 
 /// The repository's texture folder compiled into the library (tools/synth/textures).

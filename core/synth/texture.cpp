@@ -70,23 +70,46 @@ float MipTexture::sample(double u, double v, double footprint_texels) const {
   return frac > 0.0f ? a + frac * (at(l0 + 1) - a) : a;
 }
 
-TextureBank TextureBank::load(const std::string& dir, uint64_t seed) {
+namespace {
+
+bool isImageFile(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
+}
+
+}  // namespace
+
+std::vector<std::string> textureFiles(const std::string& spec) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  size_t begin = 0;
+  while (begin <= spec.size()) {
+    const size_t end = std::min(spec.find(':', begin), spec.size());
+    const std::string entry = spec.substr(begin, end - begin);
+    begin = end + 1;
+    if (entry.empty()) continue;
+    std::error_code ec;
+    if (fs::is_directory(entry, ec)) {
+      std::vector<fs::path> files;
+      for (const auto& e : fs::directory_iterator(entry, ec))
+        if (isImageFile(e.path())) files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      for (const auto& f : files) out.push_back(f.string());
+    } else if (fs::is_regular_file(entry, ec) && isImageFile(entry)) {
+      out.push_back(entry);
+    }
+  }
+  return out;
+}
+
+TextureBank TextureBank::load(const std::string& spec, uint64_t seed) {
   namespace fs = std::filesystem;
   TextureBank bank;
-  std::error_code ec;
-  if (!dir.empty() && fs::is_directory(dir, ec)) {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-      std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") files.push_back(e.path());
-    }
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files) {
-      const cv::Mat img = cv::imread(f.string(), cv::IMREAD_GRAYSCALE);
-      if (img.empty() || img.cols < 16 || img.rows < 16) continue;  // unreadable: skip, never fail
-      bank.textures_.emplace_back(img, f.filename().string());
-    }
+  for (const std::string& f : textureFiles(spec)) {
+    const cv::Mat img = cv::imread(f, cv::IMREAD_GRAYSCALE);
+    if (img.empty() || img.cols < 16 || img.rows < 16) continue;  // unreadable: skip, never fail
+    bank.textures_.emplace_back(img, fs::path(f).filename().string());
   }
   if (bank.textures_.empty()) return procedural(seed);
   return bank;

@@ -28,12 +28,17 @@ class MipTexture {
   float mean_ = 0.5f;
 };
 
-/// The textures of a scene: every *.png / *.jpg in `dir` (sorted by name), or
-/// procedural ones (noise, tiles, blobs) when `dir` is empty, missing or holds
+/// Image files of a texture spec: entries separated by ':', each a folder (its
+/// *.png / *.jpg / *.jpeg, sorted by name) or an image file; missing entries
+/// give nothing.
+std::vector<std::string> textureFiles(const std::string& spec);
+
+/// The textures of a scene: the images of `spec` (textureFiles), or
+/// procedural ones (noise, tiles, blobs) when it is empty, missing or holds
 /// no image, so that the generator never fails for lack of textures.
 class TextureBank {
  public:
-  static TextureBank load(const std::string& dir, uint64_t seed);
+  static TextureBank load(const std::string& spec, uint64_t seed);
   static TextureBank procedural(uint64_t seed, int count = 8);
   size_t size() const { return textures_.size(); }
   const MipTexture& operator[](size_t i) const { return textures_[i]; }

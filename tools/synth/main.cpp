@@ -1,15 +1,18 @@
 // lmsckf_synth: writes a synthetic low-light stereo-inertial sequence in the
 // EuRoC ASL layout (see docs/synth.md).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "common/config.h"
 #include "common/error.h"
 #include "dataset/calibration.h"
 #include "synth/generator.h"
+#include "synth/light_profile.h"
 #include "synth/synth_config.h"
 
 namespace {
@@ -19,13 +22,18 @@ const char* kUsage =
     "  --traj FILE        TUM trajectory (t[s] tx ty tz qx qy qz qw, body in world, z up) or EuRoC GT csv\n"
     "  --builtin NAME     demo | circle | figure8 (default demo when no --traj)\n"
     "  --out DIR          output folder (gets DIR/mav0/...); must be empty unless --force\n"
-    "  --difficulty D     none | easy | medium | difficult (default medium)\n"
+    "  --difficulty D     none | easy | medium | difficult | dark (default medium)\n"
+    "  --staircase LIST   light sweep instead of episodes: levels, e.g. 1,0.5,0.3,0.2,0.1,0.06,0.03\n"
+    "  --step-s S         seconds each staircase level is held (default 6)\n"
+    "  --sensor-profile P mt9v034 (tuning family) | heldout (report family): EMVA 1288 sensor model,\n"
+    "                     auto-exposure with lag and gain steps, motion blur (default: legacy sensor)\n"
     "  --start S          window start, seconds after the first pose (default 0)\n"
     "  --duration S       window length in seconds (default 10; 0 = to the end of --traj)\n"
     "  --seed N           random seed (default 1); same seed -> byte-identical output\n"
     "  --blur             longer exposure in the dark (auto-exposure) -> motion blur\n"
     "  --calib DIR        EuRoC folder with mav0/{cam0,cam1,imu0}/sensor.yaml (default: embedded EuRoC)\n"
-    "  --textures DIR     texture photos (default: the repository's tools/synth/textures)\n"
+    "  --textures SPEC    texture photos: folders and/or image files separated by ':'\n"
+    "                     (default: the repository's tools/synth/textures)\n"
     "  --threads N        render threads (default 2)\n"
     "  --config FILE      YAML with SynthConfig fields (command-line options override it)\n"
     "  --force            replace DIR/mav0 if DIR is not empty\n";
@@ -47,6 +55,17 @@ long long parseInt(const std::string& opt, const std::string& v) {
   const long long i = std::strtoll(v.c_str(), &end, 10);
   if (v.empty() || *end != '\0') usageError(opt + " expects an integer, got '" + v + "'");
   return i;
+}
+
+std::vector<double> parseList(const std::string& opt, const std::string& v) {
+  std::vector<double> out;
+  size_t begin = 0;
+  while (begin <= v.size()) {
+    const size_t end = std::min(v.find(',', begin), v.size());
+    out.push_back(parseDouble(opt, v.substr(begin, end - begin)));
+    begin = end + 1;
+  }
+  return out;
 }
 
 }  // namespace
@@ -71,12 +90,16 @@ int main(int argc, char** argv) {
     opts.emplace_back(a, argv[++i]);
   }
   try {
-    SynthConfig cfg;
+    // The profile sets the sensor first; the YAML's keys and the options override it.
+    std::string profile;
     for (const auto& [k, v] : opts)
-      if (k == "--config") cfg = SynthConfig::fromYaml(lmsckf::ConfigNode::loadFile(v));
+      if (k == "--sensor-profile") profile = v;
+    SynthConfig cfg = SynthConfig::fromYaml(lmsckf::ConfigNode(), profile);
+    for (const auto& [k, v] : opts)
+      if (k == "--config") cfg = SynthConfig::fromYaml(lmsckf::ConfigNode::loadFile(v), profile);
     bool has_traj = false, has_builtin = false;
     for (const auto& [k, v] : opts) {
-      if (k == "--config") continue;
+      if (k == "--config" || k == "--sensor-profile") continue;
       if (k == "--traj")
         cfg.traj_file = v, has_traj = true;
       else if (k == "--builtin")
@@ -101,15 +124,24 @@ int main(int argc, char** argv) {
         cfg.textures_dir = v;
       else if (k == "--threads")
         cfg.threads = static_cast<int>(parseInt(k, v));
+      else if (k == "--staircase")
+        cfg.light.levels = parseList(k, v);
+      else if (k == "--step-s")
+        cfg.light.step_s = parseDouble(k, v);
       else
         usageError("unknown option '" + k + "'");
     }
     if (has_traj && has_builtin) usageError("give either --traj or --builtin, not both");
     if (out_dir.empty()) usageError("--out DIR is required");
     if (cfg.threads < 1) usageError("--threads must be >= 1");
-    if (cfg.difficulty != "none" && cfg.difficulty != "easy" && cfg.difficulty != "medium" &&
-        cfg.difficulty != "difficult")
-      usageError("--difficulty must be none, easy, medium or difficult");
+    const std::vector<std::string>& difficulties = lmsckf::synth::difficultyNames();
+    if (std::find(difficulties.begin(), difficulties.end(), cfg.difficulty) == difficulties.end())
+      usageError("--difficulty must be none, easy, medium, difficult or dark");
+    for (double l : cfg.light.levels)
+      if (!(l > 0.0)) usageError("--staircase levels must be > 0");
+    if (!(cfg.light.step_s > 0.0)) usageError("--step-s must be > 0");
+    if (cfg.light.ramp_s > cfg.light.step_s) cfg.light.ramp_s = cfg.light.step_s;
+    for (const std::string& w : cfg.familyWarnings()) std::fprintf(stderr, "lmsckf_synth: warning: %s\n", w.c_str());
     if (cfg.start_s < 0.0) usageError("--start must be >= 0");
     if (!cfg.calib_dir.empty()) {
       // A given calibration brings its own IMU noise densities.
