@@ -151,6 +151,7 @@ std::vector<std::string> SynthConfig::familyWarnings() const {
     if (seed < 1000)
       w.push_back("sensor_profile heldout (report family) with seed " + std::to_string(seed) +
                   " < 1000: seeds 1-999 belong to the tuning family");
+    if (n_held == 0) w.push_back("sensor_profile heldout (report family) without any held-out photograph (--textures)");
     if (n_other > 0)
       w.push_back("sensor_profile heldout (report family) with " + std::to_string(n_other) +
                   " texture(s) that are not held-out photographs (use --textures with only " +

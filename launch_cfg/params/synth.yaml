@@ -5,16 +5,22 @@ builtin: demo          # demo | circle | figure8
 start_s: 0.0           # window start after the first pose [s]
 duration_s: 10.0       # window length [s] (<= 0: to the end of traj_file)
 knot_dt_s: 0.1         # spline knot spacing [s]
-difficulty: medium     # none | easy | medium | difficult
+difficulty: medium     # none | easy | medium | difficult | dark
+light:                 # a light sweep instead of the difficulty's dark episodes
+  staircase: []        # factors held step_s each, e.g. [1.0, 0.5, 0.3, 0.2, 0.1, 0.06, 0.03]; empty = off
+  step_s: 6.0          # seconds per level
+  ramp_s: 0.5          # log-cosine ramp at the start of each step [s]
 bright_lead_s: 2.0     # no dark episode before this time [s]
 seed: 1
 blur: false            # auto-exposure in the dark -> motion blur
 blur_subframes_max: 6
 calib_dir: ""          # EuRoC folder with sensor.yaml files; empty = embedded EuRoC calibration
-textures_dir: ""       # empty = tools/synth/textures of the checkout
+textures_dir: ""       # folders and/or image files separated by ':'; empty = tools/synth/textures of the checkout
 threads: 2
 force: false
 png_compression: 1
+sensor_profile: ""     # "" | mt9v034 (tuning family) | heldout (report family); sets every sensor key
+                       # and blur: true first, keys given beside it override (docs/synth.md)
 imu:
   noise: true
   biases: true
@@ -37,6 +43,7 @@ scene:
   ambient: 0.35
   light_spacing_m: 3.0
 sensor:
+  model: legacy          # legacy | emva1288 (docs/synth.md); the keys below are used by both
   target_mean_dn: 110.0
   full_well_e: 6000.0
   read_noise_e: 5.0
@@ -46,3 +53,17 @@ sensor:
   max_exposure_ms: 20.0
   vignetting_power: 2.0
   noise: true
+  # emva1288 only (an error with model legacy); the values of sensor_profile mt9v034:
+  # dark_current_eps: 200.0   # e-/s
+  # dsnu_e: 8.0               # per-pixel dark offset, e- RMS (fixed per camera and seed)
+  # column_fpn_e: 2.0         # per-column dark offset, e- RMS (fixed)
+  # prnu: 0.01                # photo-response non-uniformity, relative RMS (fixed)
+  # row_noise_e: 3.0          # per-row offset, e- RMS, new every frame
+  # adc_noise_dn: 0.3         # noise after the gain, DN RMS
+  # ae:                       # auto-exposure
+  #   enabled: true
+  #   target_mean_dn: 110.0
+  #   tau_s: 0.15             # first-order lag
+  #   delay_frames: 1
+  #   gain_steps: [1.0, 2.0, 3.0, 4.0]
+  #   min_exposure_ms: 0.1

@@ -200,9 +200,43 @@ TEST(SynthSensorProfile, FamilyRuleWarnings) {
   ASSERT_EQ(t.familyWarnings().size(), 1u);
   EXPECT_NE(t.familyWarnings()[0].find("seed 1000"), std::string::npos);
   SynthConfig h = SynthConfig::fromYaml(ConfigNode(), "heldout");
-  h.seed = 12;  // a tuning seed, and the repository's textures
-  EXPECT_EQ(h.familyWarnings().size(), 2u);
+  h.seed = 12;  // a tuning seed, and the repository's textures (none held out)
+  EXPECT_EQ(h.familyWarnings().size(), 3u);
   EXPECT_TRUE(SynthConfig().familyWarnings().empty());  // no profile, no rule
+}
+
+TEST(SynthSensorProfile, ShippedFamilyFilesFollowTheRule) {
+  const std::string dir = std::string(LMSCKF_SOURCE_DIR) + "/launch_cfg/params/";
+  for (const std::string name :
+       {"synth_mt9v034_dark", "synth_heldout_dark", "synth_sweep_mt9v034", "synth_sweep_heldout"}) {
+    const SynthConfig c = SynthConfig::fromYaml(ConfigNode::loadFile(dir + name + ".yaml"));
+    EXPECT_EQ(c.sensor.model, "emva1288") << name;
+    EXPECT_TRUE(c.blur) << name;
+    const bool report = name.find("heldout") != std::string::npos;
+    EXPECT_EQ(profileFamily(c.sensor_profile), report ? "report" : "tuning") << name;
+    EXPECT_EQ(c.seed >= 1000, report) << name;
+    // Held-out files name only held-out photographs; tuning files keep the repository's textures.
+    if (report) {
+      size_t entries = 0;
+      for (size_t b = 0; b < c.textures_dir.size();) {
+        const size_t e = std::min(c.textures_dir.find(':', b), c.textures_dir.size());
+        const std::string file = fs::path(c.textures_dir.substr(b, e - b)).filename().string();
+        EXPECT_NE(std::find(heldoutTextureNames().begin(), heldoutTextureNames().end(), file),
+                  heldoutTextureNames().end())
+            << file;
+        ++entries, b = e + 1;
+      }
+      EXPECT_EQ(entries, heldoutTextureNames().size()) << name;
+    } else {
+      EXPECT_TRUE(c.textures_dir.empty()) << name;
+    }
+    if (name.find("sweep") != std::string::npos) {
+      EXPECT_EQ(c.light.levels.size(), 7u) << name;
+      EXPECT_DOUBLE_EQ(c.light.levels.back(), 0.03) << name;
+    } else {
+      EXPECT_EQ(c.difficulty, "dark") << name;
+    }
+  }
 }
 
 TEST(SynthSensorProfile, ConfigErrorsNameTheKey) {
