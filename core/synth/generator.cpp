@@ -166,6 +166,11 @@ double SyntheticWorld::gain(size_t k) const {
 
 int SyntheticWorld::subframes(size_t k) const {
   if (!cfg_.blur) return 1;
+  // emva1288: one render per nominal exposure, rounded (a bright frame exposed
+  // a little longer than nominal stays one render, like the legacy 5 ms frames).
+  if (cfg_.sensor.isEmva())
+    return std::clamp(static_cast<int>(std::lround(exposureMs(k) / cfg_.sensor.exposure_ms)), 1,
+                      cfg_.blur_subframes_max);
   return std::clamp(static_cast<int>(std::ceil(exposureMs(k) / cfg_.sensor.exposure_ms - 1e-6)), 1,
                     cfg_.blur_subframes_max);
 }

@@ -70,27 +70,32 @@ cv::Mat applySensorEmva(const cv::Mat& signal_dn, const SensorConfig& cfg, const
                         const FrameExposure& x, uint64_t seed) {
   cv::Mat out(signal_dn.rows, signal_dn.cols, CV_8UC1);
   PixelNoise noise(seed);
+  // Constants in locals: the 8-bit stores may alias anything, so the compiler
+  // would otherwise reload them from cfg for every pixel.
+  const bool noisy = cfg.noise;
   const double e_per_dn = cfg.full_well_e / 255.0;
+  const double full_well = cfg.full_well_e;
   const double K = cfg.systemGain(x.gain);
+  const double black = cfg.black_level_dn;
   const double dark_e = cfg.dark_current_eps * x.exposure_ms * 1e-3;
   // Read noise is amplified by the gain, ADC noise is not: one Gaussian in DN.
   const double sigma_dark_dn = std::hypot(K * cfg.read_noise_e, cfg.adc_noise_dn);
   std::vector<double> row_e(static_cast<size_t>(signal_dn.rows), 0.0);
-  if (cfg.noise)
+  if (noisy)
     for (double& r : row_e) r = cfg.row_noise_e * noise.gauss();
   for (int v = 0; v < signal_dn.rows; ++v) {
     const float* in = signal_dn.ptr<float>(v);
     const float* prnu = pattern.prnu_gain.ptr<float>(v);
     const float* dsnu = pattern.dsnu_e.ptr<float>(v);
     uint8_t* o = out.ptr<uint8_t>(v);
-    const double row = row_e[static_cast<size_t>(v)];
+    const double offset_dn = K * row_e[static_cast<size_t>(v)] + black;
     for (int u = 0; u < signal_dn.cols; ++u) {
       const double mu = std::max(0.0, static_cast<double>(in[u])) * e_per_dn * prnu[u] + dark_e;
-      double e = cfg.noise ? shotNoise(mu, noise) : mu;
-      e = std::min(e + dsnu[u], cfg.full_well_e);  // the pixel saturates at its full well
-      double dn = K * (e + row) + cfg.black_level_dn;
-      if (cfg.noise) dn += sigma_dark_dn * noise.gauss();
-      o[u] = static_cast<uint8_t>(std::clamp(std::lround(dn), 0L, 255L));
+      double e = noisy ? shotNoise(mu, noise) : mu;
+      e = std::min(e + dsnu[u], full_well);  // the pixel saturates at its full well
+      double dn = K * e + offset_dn;
+      if (noisy) dn += sigma_dark_dn * noise.gauss();
+      o[u] = static_cast<uint8_t>(std::clamp(dn, 0.0, 255.0) + 0.5);  // round half up, clip to 8 bit
     }
   }
   return out;
