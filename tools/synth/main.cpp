@@ -166,9 +166,12 @@ int main(int argc, char** argv) {
     const lmsckf::synth::GenerateSummary s = lmsckf::synth::generate(cfg, out_dir, progress);
     if (s.procedural_textures) std::fprintf(stderr, "warning: no texture photos found, used procedural textures\n");
     std::printf(
-        "wrote %s: %zu stereo frames, %zu IMU samples, %.2f s, %zu dark episodes, min clearance %.2f m, "
-        "%.1f s wall\n",
-        s.mav0_dir.c_str(), s.frames, s.imu_samples, s.duration_s, s.episodes.size(), s.min_clearance_m, s.wall_s);
+        "wrote %s: %zu stereo frames, %zu IMU samples, %.2f s, %s, %s sensor, min clearance %.2f m, %.1f s wall\n",
+        s.mav0_dir.c_str(), s.frames, s.imu_samples, s.duration_s,
+        (cfg.light.levels.empty() ? std::to_string(s.episodes.size()) + " dark episodes"
+                                  : "light staircase of " + std::to_string(cfg.light.levels.size()) + " levels")
+            .c_str(),
+        (cfg.sensor_profile.empty() ? cfg.sensor.model : cfg.sensor_profile).c_str(), s.min_clearance_m, s.wall_s);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lmsckf_synth: error: %s\n", e.what());
