@@ -42,17 +42,20 @@ void applySensorProfile(const std::string& name, SensorConfig& s, bool& blur) {
     p.adc_noise_dn = 0.3;
     p.black_level_dn = 2.0;
     p.gain = 1.0;
-    p.max_exposure_ms = 20.0;
+    // A VIO rig caps exposure (blur) and gain (noise): the auto-exposure can
+    // recover 4.8x (12 ms x 2), so the dark plateaus (3-8 % light) stay dark
+    // (mean grey ~15-40), as on EuRoC's difficult sequences.
+    p.max_exposure_ms = 12.0;
     p.ae.enabled = true;
     p.ae.target_mean_dn = 110.0;
     p.ae.tau_s = 0.15;
     p.ae.delay_frames = 1;
-    p.ae.gain_steps = {1.0, 2.0, 3.0, 4.0};
+    p.ae.gain_steps = {1.0, 1.5, 2.0};
     p.ae.min_exposure_ms = 0.1;
   } else if (name == "heldout") {
     // A different, noisier camera: smaller well, more read and row noise, a
     // stronger column pattern and PRNU, a warmer (darker-current) sensor, a
-    // slower auto-exposure with finer gain steps up to 8x, longer exposures.
+    // slower auto-exposure with finer gain steps, less exposure headroom.
     p.target_mean_dn = 100.0;
     p.full_well_e = 7000.0;
     p.read_noise_e = 22.0;
@@ -64,12 +67,14 @@ void applySensorProfile(const std::string& name, SensorConfig& s, bool& blur) {
     p.adc_noise_dn = 0.5;
     p.black_level_dn = 5.0;
     p.gain = 1.0;
-    p.max_exposure_ms = 28.0;
+    // Less headroom than the tuning camera (3.2x = 8 ms x 2): at 3-8 % light
+    // the frames are darker still (mean grey ~10-25).
+    p.max_exposure_ms = 8.0;
     p.ae.enabled = true;
     p.ae.target_mean_dn = 95.0;
     p.ae.tau_s = 0.35;
     p.ae.delay_frames = 2;
-    p.ae.gain_steps = {1.0, 1.41, 2.0, 2.83, 4.0, 5.66, 8.0};
+    p.ae.gain_steps = {1.0, 1.41, 2.0};
     p.ae.min_exposure_ms = 0.05;
   } else {
     throw ConfigError("sensor_profile: unknown profile '" + name + "' (use mt9v034 or heldout)");

@@ -106,7 +106,7 @@ SynthConfig profileClip(const std::string& profile, uint64_t seed) {
   c.builtin = "demo";  // still for its first 2 s: only the light changes what the camera meters
   c.duration_s = 1.9;
   c.seed = seed;
-  c.light.levels = {1.0, 0.1};
+  c.light.levels = {1.0, 0.4};  // 2.5x darker: within both profiles' auto-exposure headroom
   c.light.step_s = 0.8;
   c.light.ramp_s = 0.0;
   return c;
@@ -118,12 +118,12 @@ TEST(SynthAutoExposure, WorldFollowsALightStepWithTheProfilesLag) {
     const AutoExposureConfig& ae = w.config().sensor.ae;
     const size_t step = 16;  // 0.8 s at 20 Hz
     ASSERT_DOUBLE_EQ(w.illumination(step - 1), 1.0);
-    ASSERT_DOUBLE_EQ(w.illumination(step), 0.1);
+    ASSERT_DOUBLE_EQ(w.illumination(step), 0.4);
     auto product = [&](size_t k) { return w.exposureMs(k) * w.gain(k); };
     const double before = product(step + ae.delay_frames - 1);
     EXPECT_NEAR(before, product(0), 1e-3 * product(0)) << profile;
     const size_t m = static_cast<size_t>(std::lround(ae.tau_s / 0.05));
-    const double progress = std::log(product(step + ae.delay_frames - 1 + m) / before) / std::log(10.0);
+    const double progress = std::log(product(step + ae.delay_frames - 1 + m) / before) / std::log(1.0 / 0.4);
     EXPECT_NEAR(progress, 1.0 - std::exp(-static_cast<double>(m) * 0.05 / ae.tau_s), 0.03) << profile;
     // Bright: the exposure the target needs at unit gain; dark: gain raised once the exposure is capped.
     EXPECT_DOUBLE_EQ(w.gain(0), 1.0);
@@ -285,10 +285,10 @@ TEST(SynthSensorProfile, GeneratorWritesTheExposureOfEveryFrame) {
     int sub = 0;
     long long t = 0;
     ASSERT_EQ(std::sscanf(line.c_str(), "%lld,%lf,%lf,%lf,%d", &t, &exposure, &gain, &light, &sub), 5) << line;
-    EXPECT_NEAR(exposure, 28.0, 1e-3);  // 1 % light: exposure at the cap ...
-    EXPECT_NEAR(gain, 8.0, 1e-3);       // ... and the top gain step
+    EXPECT_NEAR(exposure, 8.0, 1e-3);  // 1 % light: exposure at the cap ...
+    EXPECT_NEAR(gain, 2.0, 1e-3);      // ... and the top gain step
     EXPECT_NEAR(light, 0.01, 1e-6);
-    EXPECT_EQ(sub, 6);
+    EXPECT_EQ(sub, 2);  // 8 ms / 5 ms nominal, rounded
     ++rows;
   }
   EXPECT_EQ(rows, s.frames);
