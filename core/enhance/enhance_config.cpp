@@ -16,6 +16,8 @@ const char* toString(Mode mode) {
       return "reference";
     case Mode::kAuto:
       return "auto";
+    case Mode::kNoiseAware:
+      return "noise_aware";
   }
   return "?";
 }
@@ -27,14 +29,17 @@ Mode parseMode(const std::string& name) {
   if (name == "combined" || name == "fast") return Mode::kCombined;
   if (name == "reference") return Mode::kReference;
   if (name == "auto") return Mode::kAuto;
-  throw ConfigError("mode: must be one of {reference, fast, combined, homomorphic, clahe, bypass, auto}, got '" + name +
-                    "'");
+  if (name == "noise_aware") return Mode::kNoiseAware;
+  throw ConfigError(
+      "mode: must be one of {reference, fast, combined, homomorphic, clahe, bypass, auto, noise_aware}, got '" + name +
+      "'");
 }
 
 EnhanceConfig EnhanceConfig::fromYaml(const ConfigNode& node) {
   EnhanceConfig cfg;
   std::string mode = toString(cfg.mode);
-  node.readChoice("mode", mode, {"reference", "fast", "combined", "homomorphic", "clahe", "bypass", "auto"});
+  node.readChoice("mode", mode,
+                  {"reference", "fast", "combined", "homomorphic", "clahe", "bypass", "auto", "noise_aware"});
   cfg.mode = parseMode(mode);
 
   const ConfigNode h = node.child("homomorphic");
@@ -61,7 +66,27 @@ EnhanceConfig EnhanceConfig::fromYaml(const ConfigNode& node) {
   a.readInRange("sample_step", cfg.auto_mode.sample_step, 1, 64);
   a.finish();
 
+  const ConfigNode na = node.child("noise_aware");
+  NoiseAwareParams& np = cfg.noise_aware;
+  na.readInRange("noise_step", np.noise_step, 1, 64);
+  const ConfigNode dn = na.child("denoise");
+  dn.readInRange("target_log_noise", np.denoise.target_log_noise, 1e-4, 10.0);
+  dn.readInRange("min_sigma_px", np.denoise.min_sigma_px, 0.0, 4.0);
+  dn.readInRange("max_sigma_px", np.denoise.max_sigma_px, 0.0, 4.0);
+  dn.finish();
+  const ConfigNode cl = na.child("clip");
+  cl.readInRange("output_noise_target", np.clip.output_noise_target, 0.1, 255.0);
+  cl.readInRange("min_clip", np.clip.min_clip, 0.0, 256.0);
+  cl.finish();
+  const ConfigNode de = na.child("decision");
+  de.readInRange("min_snr", np.decision.min_snr, 0.0, 1000.0);
+  de.readInRange("max_output_noise", np.decision.max_output_noise, 0.0, 255.0);
+  de.finish();
+  na.finish();
+
   node.finish();
+  if (np.denoise.max_sigma_px < np.denoise.min_sigma_px) dn.fail("max_sigma_px", "must be >= min_sigma_px");
+  if (np.clip.min_clip > cfg.clahe.clip_limit) cl.fail("min_clip", "must be <= clahe.clip_limit");
   if (cfg.homomorphic.stretch_low_pct >= cfg.homomorphic.stretch_high_pct)
     h.fail("stretch_high_pct", "must be greater than stretch_low_pct");
   if (cfg.auto_mode.dark_leave_mean < cfg.auto_mode.dark_enter_mean)
@@ -88,6 +113,17 @@ void EnhanceConfig::validate(const std::string& source) const {
   if (auto_mode.dark_leave_mean < auto_mode.dark_enter_mean)
     bad("auto.dark_leave_mean", "must be >= dark_enter_mean (hysteresis)");
   if (auto_mode.sample_step < 1) bad("auto.sample_step", "must be >= 1");
+  const NoiseAwareParams& np = noise_aware;
+  if (np.noise_step < 1) bad("noise_aware.noise_step", "must be >= 1");
+  if (!(np.denoise.target_log_noise > 0)) bad("noise_aware.denoise.target_log_noise", "must be > 0");
+  if (!(np.denoise.min_sigma_px >= 0 && np.denoise.max_sigma_px <= 4 &&
+        np.denoise.min_sigma_px <= np.denoise.max_sigma_px))
+    bad("noise_aware.denoise.max_sigma_px", "need 0 <= min_sigma_px <= max_sigma_px <= 4");
+  if (!(np.clip.output_noise_target > 0)) bad("noise_aware.clip.output_noise_target", "must be > 0");
+  if (!(np.clip.min_clip >= 0 && np.clip.min_clip <= clahe.clip_limit))
+    bad("noise_aware.clip.min_clip", "must be in [0, clahe.clip_limit]");
+  if (!(np.decision.min_snr >= 0)) bad("noise_aware.decision.min_snr", "must be >= 0");
+  if (!(np.decision.max_output_noise >= 0)) bad("noise_aware.decision.max_output_noise", "must be >= 0 (0 = off)");
 }
 
 }  // namespace lmsckf::enhance

@@ -17,9 +17,11 @@ enum class Mode {
   kCombined,     ///< homomorphic then CLAHE, fast implementation ("fast" is an alias)
   kReference,    ///< homomorphic then CLAHE, literal full-image DCT (slow; tests, evaluation)
   kAuto,         ///< kCombined while the pair is dark (hysteresis on mean grey), else kBypass
+  kNoiseAware,   ///< combined with noise suppression, noise-adapted CLAHE clip and a per-pair decision
+                 ///< (NoiseAwareParams, noise_aware_enhancer.h)
 };
 
-/// "bypass", "clahe", "homomorphic", "combined", "reference", "auto".
+/// "bypass", "clahe", "homomorphic", "combined", "reference", "auto", "noise_aware".
 const char* toString(Mode mode);
 /// Accepts the names above and "fast" (= combined); throws ConfigError otherwise.
 Mode parseMode(const std::string& name);
@@ -60,14 +62,53 @@ struct AutoParams {
   int sample_step = 4;  ///< the mean is taken on every sample_step-th row and column
 };
 
+/// kNoiseAware, noise suppression before the high-emphasis branch: the pair is
+/// blurred (Gaussian, sigma chosen per pair) so that the sensor noise, measured
+/// with noiseSigmaGrey and taken to the log domain at the pooled median grey m
+/// (sigma_L = sigma / (1 + m), the slope of ln(1 + I)), falls to
+/// `target_log_noise`: a blur of sigma s px divides white noise by 2 sqrt(pi) s.
+struct DenoiseParams {
+  double target_log_noise = 0.04;  ///< log-domain noise the blur aims at (chosen on the TUNING family)
+  double min_sigma_px = 0.5;       ///< smaller blurs are not applied
+  double max_sigma_px = 2.0;       ///< cap (detail loss)
+};
+
+/// kNoiseAware, CLAHE clip from the noise: CLAHE's steepest tile curve has a slope
+/// of about clip_limit, so clip = output_noise_target / (noise of the homomorphic
+/// output), clamped to [min_clip, clahe.clip_limit].
+struct NoiseClipParams {
+  double output_noise_target = 8.0;  ///< grey levels (chosen on the TUNING family)
+  double min_clip = 1.0;
+};
+
+/// kNoiseAware, per-pair decision. The pair is enhanced while it is dark (the
+/// auto: hysteresis on the pooled mean grey) AND it carries signal above the noise:
+/// sqrt(max(var - sigma^2, 0)) / sigma >= min_snr, var the pooled grey variance.
+/// After enhancing, a pair whose output noise still exceeds max_output_noise is
+/// passed through unchanged (enhancing it would hand the tracker noise corners).
+struct DecisionParams {
+  double min_snr = 0.5;
+  double max_output_noise = 24.0;  ///< grey levels; 0 = no output check
+};
+
+struct NoiseAwareParams {
+  int noise_step = 4;  ///< noiseSigmaGrey sampling step (both images, input and output)
+  DenoiseParams denoise;
+  NoiseClipParams clip;
+  DecisionParams decision;
+};
+
 struct EnhanceConfig {
   Mode mode = Mode::kAuto;
   HomomorphicParams homomorphic;
   ClaheParams clahe;
   AutoParams auto_mode;
+  NoiseAwareParams noise_aware;
 
   /// Keys: mode, homomorphic{r_h,r_l,c,d0,stretch_low_pct,stretch_high_pct,median_target,fast_downsample},
-  /// clahe{clip_limit,tiles_x,tiles_y}, auto{dark_enter_mean,dark_leave_mean,sample_step}.
+  /// clahe{clip_limit,tiles_x,tiles_y}, auto{dark_enter_mean,dark_leave_mean,sample_step},
+  /// noise_aware{noise_step, denoise{target_log_noise,min_sigma_px,max_sigma_px},
+  /// clip{output_noise_target,min_clip}, decision{min_snr,max_output_noise}}.
   static EnhanceConfig fromYaml(const ConfigNode& node);
   /// Cross-field checks (throws ConfigError naming the key).
   void validate(const std::string& source = "<EnhanceConfig>") const;

@@ -3,6 +3,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/image_noise.h"
 #include "enhance/image_quality.h"
 #include "enhance/stereo_enhancer.h"
 
@@ -46,10 +47,11 @@ std::vector<MethodResult> evaluateMethods(const cv::Mat& dark, const cv::Mat& re
     m.mse = meanSquaredError(img, reference);
     m.psnr = psnr(img, reference);
     m.ssim = ssim(img, reference);
+    m.noise_sigma = noiseSigmaGrey(img, 2);
     out.push_back(m);
   };
   add("original", dark);
-  for (Mode mode : {Mode::kClahe, Mode::kHomomorphic, Mode::kCombined}) {
+  for (Mode mode : {Mode::kClahe, Mode::kHomomorphic, Mode::kCombined, Mode::kNoiseAware}) {
     EnhanceConfig c = cfg;
     c.mode = mode;
     StereoEnhancer e(c);

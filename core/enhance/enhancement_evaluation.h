@@ -15,11 +15,12 @@
 namespace lmsckf::enhance {
 
 struct MethodResult {
-  std::string method;  ///< original, clahe, homomorphic, combined, combined_reference
+  std::string method;  ///< original, clahe, homomorphic, combined, noise_aware, combined_reference
   cv::Mat image;       ///< the method's output (8-bit)
   int corners = 0;
   int real_corners = 0;
   double mse = 0, psnr = 0, ssim = 0;
+  double noise_sigma = 0;  ///< lmsckf::noiseSigmaGrey of the output (step 2)
   double realShare() const { return corners ? static_cast<double>(real_corners) / corners : 0.0; }
 };
 
@@ -30,7 +31,7 @@ struct EvaluationOptions {
   cv::Mat valid_mask;               ///< CV_8UC1, nonzero = use; empty = whole image
 };
 
-/// Runs original / clahe / homomorphic / combined (fast) [/ combined_reference] on `dark`
+/// Runs original / clahe / homomorphic / combined (fast) / noise_aware [/ combined_reference] on `dark`
 /// (CV_8UC1) and scores them against `reference` (CV_8UC1, same size).
 std::vector<MethodResult> evaluateMethods(const cv::Mat& dark, const cv::Mat& reference, const EnhanceConfig& cfg,
                                           const EvaluationOptions& opt);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
+#include "enhance/noise_suppression.h"
+
 namespace lmsckf::enhance {
 namespace {
 
@@ -75,6 +77,10 @@ FastHomomorphic::FastHomomorphic(const HomomorphicParams& p) : p_(p) {
   // code = (rH L - k LP - h_min) * scale, rounded: lut_code_ holds the part
   // that depends on the pixel, the low-pass part is subtracted per pixel.
   for (int i = 0; i < 256; ++i) lut_code_[i] = static_cast<float>((p_.r_h * lut_log_[i] - h_min_) * code_scale_ + 0.5);
+  lut_code16_.resize(256 * kBlurScale);
+  for (int i = 0; i < 256 * kBlurScale; ++i)
+    lut_code16_[i] =
+        static_cast<float>((p_.r_h * std::log1p(static_cast<double>(i) / kBlurScale) - h_min_) * code_scale_ + 0.5);
 }
 
 void FastHomomorphic::prepare(int width, int height) {
@@ -235,7 +241,25 @@ void FastHomomorphic::lowPassRow(int slot, int y, float gain) {
   upsampleRow();
 }
 
-void FastHomomorphic::sampleHistogram(int slot, const cv::Mat& mono8, std::vector<uint32_t>& histogram) {
+void FastHomomorphic::sampleHistogram(int slot, const cv::Mat& img, std::vector<uint32_t>& histogram) {
+  CV_Assert(img.type() == CV_8UC1 || img.type() == CV_16UC1);
+  if (img.type() == CV_8UC1)
+    sampleHistogramT<uint8_t>(slot, img, lut_code_, histogram);
+  else
+    sampleHistogramT<uint16_t>(slot, img, lut_code16_.data(), histogram);
+}
+
+void FastHomomorphic::map(int slot, const cv::Mat& img, const std::vector<uint8_t>& lut, cv::Mat& out8) {
+  CV_Assert(img.type() == CV_8UC1 || img.type() == CV_16UC1);
+  if (img.type() == CV_8UC1)
+    mapT<uint8_t>(slot, img, lut_code_, lut, out8);
+  else
+    mapT<uint16_t>(slot, img, lut_code16_.data(), lut, out8);
+}
+
+template <typename T>
+void FastHomomorphic::sampleHistogramT(int slot, const cv::Mat& mono8, const float* lut_code,
+                                       std::vector<uint32_t>& histogram) {
   CV_Assert(mono8.cols == width_ && mono8.rows == height_ && slot >= 0 && slot < kSlots);
   if (histogram.size() != static_cast<size_t>(kCodes)) histogram.assign(kCodes, 0);
   const float b = static_cast<float>((p_.r_h - p_.r_l) * code_scale_);
@@ -244,17 +268,19 @@ void FastHomomorphic::sampleHistogram(int slot, const cv::Mat& mono8, std::vecto
   // quarter of the pixels) keeps this pass cheap.
   for (int y = 0; y < mono8.rows; y += 2) {
     lowPassRow(slot, y, b);
-    const uint8_t* in = mono8.ptr<uint8_t>(y);
+    const T* in = mono8.ptr<T>(y);
     const float* lp = row_full_.data();
     for (int x = 0; x < mono8.cols; x += 2) {
-      int q = static_cast<int>(lut_code_[in[x]] - lp[x]);
+      int q = static_cast<int>(lut_code[in[x]] - lp[x]);
       q = q < 0 ? 0 : (q > kCodes - 1 ? kCodes - 1 : q);
       ++hist[q];
     }
   }
 }
 
-void FastHomomorphic::map(int slot, const cv::Mat& mono8, const std::vector<uint8_t>& lut, cv::Mat& out8) {
+template <typename T>
+void FastHomomorphic::mapT(int slot, const cv::Mat& mono8, const float* lut_code, const std::vector<uint8_t>& lut,
+                           cv::Mat& out8) {
   CV_Assert(mono8.cols == width_ && mono8.rows == height_ && slot >= 0 && slot < kSlots);
   CV_Assert(lut.size() == static_cast<size_t>(kCodes));
   out8.create(mono8.size(), CV_8UC1);
@@ -264,13 +290,13 @@ void FastHomomorphic::map(int slot, const cv::Mat& mono8, const std::vector<uint
   const int w = mono8.cols;
   for (int y = 0; y < mono8.rows; ++y) {
     lowPassRow(slot, y, b);
-    const uint8_t* __restrict in = mono8.ptr<uint8_t>(y);
+    const T* __restrict in = mono8.ptr<T>(y);
     uint8_t* __restrict out = out8.ptr<uint8_t>(y);
     const float* __restrict lp = row_full_.data();
     float* __restrict la = row_la_.data();
     int* __restrict q = row_q_.data();
     // Three loops so that the middle one (no table look-up) vectorizes.
-    for (int x = 0; x < w; ++x) la[x] = lut_code_[in[x]];
+    for (int x = 0; x < w; ++x) la[x] = lut_code[in[x]];
     for (int x = 0; x < w; ++x) {
       float v = la[x] - lp[x];
       v = v < 0.f ? 0.f : v;

@@ -47,6 +47,9 @@ int fastDownsampleFactor(const HomomorphicParams& p, int width, int height);
 ///   2. sampleHistogram(slot, img)  codes of every second row and column -> histogram
 ///   3. map(slot, img, lut, out8)   out8 = lut[code] at every pixel (lut from the pooled histogram)
 /// `slot` (0 or 1) keeps the low-pass part of each camera between the steps.
+/// Steps 2 and 3 also take a CV_16UC1 image holding kBlurScale x grey
+/// (noise_suppression.h: the denoised pair of Mode::kNoiseAware); step 1 then
+/// gets the unblurred mono8 (the low-pass part is far wider than the blur).
 /// Reuses its buffers between calls; not thread-safe.
 class FastHomomorphic {
  public:
@@ -56,8 +59,8 @@ class FastHomomorphic {
   explicit FastHomomorphic(const HomomorphicParams& p);
 
   void lowPass(int slot, const cv::Mat& mono8);
-  void sampleHistogram(int slot, const cv::Mat& mono8, std::vector<uint32_t>& histogram);
-  void map(int slot, const cv::Mat& mono8, const std::vector<uint8_t>& lut, cv::Mat& out8);
+  void sampleHistogram(int slot, const cv::Mat& img, std::vector<uint32_t>& histogram);
+  void map(int slot, const cv::Mat& img, const std::vector<uint8_t>& lut, cv::Mat& out8);
 
   /// h in floating point (no quantization), CV_32F; for tests and analysis (uses slot 0).
   void logImage(const cv::Mat& mono8, cv::Mat& h);
@@ -74,10 +77,15 @@ class FastHomomorphic {
   void lowPassRow(int slot, int y, float gain);
   void upsampleRow();
   void truncatedLowPass(cv::Mat& low);
+  template <typename T>
+  void sampleHistogramT(int slot, const cv::Mat& img, const float* lut_code, std::vector<uint32_t>& histogram);
+  template <typename T>
+  void mapT(int slot, const cv::Mat& img, const float* lut_code, const std::vector<uint8_t>& lut, cv::Mat& out8);
 
   HomomorphicParams p_;
   float lut_log_[256];
-  float lut_code_[256];  ///< rH L(v) in code units, offset and rounding folded in
+  float lut_code_[256];            ///< rH L(v) in code units, offset and rounding folded in
+  std::vector<float> lut_code16_;  ///< the same for v / kBlurScale (16-bit input)
   double h_min_ = 0, code_scale_ = 1;
   // Per-size tables.
   int width_ = 0, height_ = 0, s_ = 1, wl_ = 0, hl_ = 0;

@@ -21,7 +21,7 @@ void StereoClahe::accumulate(const cv::Mat& img, int tile_w, int tile_h) {
   }
 }
 
-void StereoClahe::apply(const cv::Mat* in, cv::Mat* out, int n) {
+void StereoClahe::apply(const cv::Mat* in, cv::Mat* out, int n, double clip_limit) {
   CV_Assert(n >= 1 && n <= 2);
   const cv::Size size = in[0].size();
   for (int i = 0; i < n; ++i) CV_Assert(in[i].type() == CV_8UC1 && in[i].size() == size);
@@ -46,7 +46,7 @@ void StereoClahe::apply(const cv::Mat* in, cv::Mat* out, int n) {
   }
   const int tile_total = tile_w * tile_h * n;
   int clip = 0;
-  if (p_.clip_limit > 0.0) clip = std::max(static_cast<int>(p_.clip_limit * tile_total / 256), 1);
+  if (clip_limit > 0.0) clip = std::max(static_cast<int>(clip_limit * tile_total / 256), 1);
   const float lut_scale = 255.0f / static_cast<float>(tile_total);
   for (int t = 0; t < tiles; ++t) {
     int* h = hist_.data() + static_cast<size_t>(t) * 256;

@@ -31,7 +31,9 @@ class StereoClahe {
   explicit StereoClahe(const ClaheParams& p) : p_(p) {}
 
   /// Equalizes `n` (1 or 2) same-size CV_8UC1 images with pooled tile curves.
-  void apply(const cv::Mat* in, cv::Mat* out, int n);
+  void apply(const cv::Mat* in, cv::Mat* out, int n) { apply(in, out, n, p_.clip_limit); }
+  /// The same with another clip limit for this call (Mode::kNoiseAware adapts it to the noise).
+  void apply(const cv::Mat* in, cv::Mat* out, int n, double clip_limit);
 
  private:
   void accumulate(const cv::Mat& img, int tile_w, int tile_h);

@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "common/image_noise.h"
 
 namespace lmsckf::enhance {
 
@@ -19,29 +21,120 @@ StereoEnhancer::StereoEnhancer(const EnhanceConfig& cfg) : cfg_(cfg), fast_(cfg.
   cfg_.validate();
 }
 
-double StereoEnhancer::pooledMean(const cv::Mat* in, int n) const {
+const char* toString(Decision d) {
+  switch (d) {
+    case Decision::kModeFixed:
+      return "mode_fixed";
+    case Decision::kNotDark:
+      return "not_dark";
+    case Decision::kNoSignal:
+      return "no_signal";
+    case Decision::kEnhanced:
+      return "enhanced";
+    case Decision::kTooNoisy:
+      return "too_noisy";
+  }
+  return "?";
+}
+
+void StereoEnhancer::poolStats(const cv::Mat* in, int n) {
   const int step = cfg_.auto_mode.sample_step;
-  uint64_t sum = 0, count = 0;
+  uint64_t hist[256] = {0};
   for (int i = 0; i < n; ++i)
     for (int y = step / 2; y < in[i].rows; y += step) {
       const uint8_t* row = in[i].ptr<uint8_t>(y);
-      for (int x = step / 2; x < in[i].cols; x += step) sum += row[x];
-      count += static_cast<uint64_t>((in[i].cols - step / 2 + step - 1) / step);
+      for (int x = step / 2; x < in[i].cols; x += step) ++hist[row[x]];
     }
-  return count ? static_cast<double>(sum) / static_cast<double>(count) : 0.0;
+  uint64_t count = 0, sum = 0, sum2 = 0;
+  for (uint64_t v = 0; v < 256; ++v) count += hist[v], sum += v * hist[v], sum2 += v * v * hist[v];
+  if (count == 0) {
+    stats_.mean_grey = pooled_var_ = pooled_median_ = 0.0;
+    return;
+  }
+  const double c = static_cast<double>(count);
+  stats_.mean_grey = static_cast<double>(sum) / c;
+  pooled_var_ = std::max(0.0, static_cast<double>(sum2) / c - stats_.mean_grey * stats_.mean_grey);
+  uint64_t below = 0;
+  int med = 0;
+  while (med < 255 && (below + hist[med]) * 2 <= count) below += hist[med++];
+  pooled_median_ = med;
 }
 
-void StereoEnhancer::runHomomorphicFast(const cv::Mat* in, cv::Mat* out, int n) {
+double StereoEnhancer::noiseOf(const cv::Mat* img, int n) const {
+  double s = 0.0;
+  for (int i = 0; i < n; ++i) s = std::max(s, noiseSigmaGrey(img[i], cfg_.noise_aware.noise_step));
+  return s;
+}
+
+void StereoEnhancer::runHomomorphicFast(const cv::Mat* in, cv::Mat* out, int n, const cv::Mat* mapped) {
+  // `mapped` (the denoised 16-bit pair) replaces `in` in the per-pixel steps;
+  // the low-pass part comes from `in` either way.
+  const cv::Mat* px = mapped ? mapped : in;
   hist_.assign(FastHomomorphic::kCodes, 0);
   for (int i = 0; i < n; ++i) {
     fast_.lowPass(i, in[i]);
-    fast_.sampleHistogram(i, in[i], hist_);
+    fast_.sampleHistogram(i, px[i], hist_);
   }
   // One tone curve from the pooled histogram of both images.
   const HomomorphicParams& p = cfg_.homomorphic;
   stats_.stretch = stretchFromCodes(hist_, fast_, p.stretch_low_pct, p.stretch_high_pct, p.median_target);
   buildCodeLut(fast_, stats_.stretch, code_lut_);
-  for (int i = 0; i < n; ++i) fast_.map(i, in[i], code_lut_, out[i]);
+  for (int i = 0; i < n; ++i) fast_.map(i, px[i], code_lut_, out[i]);
+}
+
+double StereoEnhancer::homomorphicNoiseGain() const {
+  const uint64_t total = std::accumulate(hist_.begin(), hist_.end(), uint64_t{0});
+  if (total == 0) return 0.0;
+  uint64_t below = 0;
+  int med = 0;
+  const int last = FastHomomorphic::kCodes - 1;
+  while (med < last && (below + hist_[med]) * 2 <= total) below += hist_[med++];
+  const int d = 64;  // ~0.05 in h: the scale of the noise, not of one code
+  const int lo = std::max(med - d, 0), hi = std::min(med + d, last);
+  const double grey_per_code = static_cast<double>(code_lut_[hi] - code_lut_[lo]) / std::max(hi - lo, 1);
+  const double code_per_h = fast_.logToCode(1.0) - fast_.logToCode(0.0);
+  return grey_per_code * code_per_h * cfg_.homomorphic.r_h / (1.0 + pooled_median_);
+}
+
+bool StereoEnhancer::runNoiseAware(const cv::Mat* src, cv::Mat* dst, int n) {
+  const NoiseAwareParams& p = cfg_.noise_aware;
+  const double sigma = std::max(stats_.noise_sigma_in, 1e-6);
+  stats_.snr = std::sqrt(std::max(pooled_var_ - sigma * sigma, 0.0)) / sigma;
+  if (!dark_) {
+    stats_.decision = Decision::kNotDark;
+    return false;
+  }
+  if (stats_.snr < p.decision.min_snr) {
+    stats_.decision = Decision::kNoSignal;
+    return false;
+  }
+  // Noise in the log domain at the median grey: the slope of ln(1 + I) is 1 / (1 + I).
+  const double sigma_log = stats_.noise_sigma_in / (1.0 + pooled_median_);
+  stats_.denoise_sigma_px =
+      denoiseSigmaPx(sigma_log, p.denoise.target_log_noise, p.denoise.min_sigma_px, p.denoise.max_sigma_px);
+  if (stats_.denoise_sigma_px > 0) {
+    for (int i = 0; i < n; ++i) blur_.apply(src[i], stats_.denoise_sigma_px, blur16_[i]);
+    runHomomorphicFast(src, homo8_, n, blur16_);
+  } else {
+    runHomomorphicFast(src, homo8_, n);
+  }
+  // Noise after the blur and the homomorphic mapping, predicted at the pooled
+  // median (the estimator cannot read a blurred, correlated noise): white noise
+  // x ||B||_2 through the blur, x rH / (1 + I) into h, x the slope of the 8-bit
+  // table around the median code.
+  stats_.homomorphic_noise = stats_.noise_sigma_in * blur_.noiseGain(stats_.denoise_sigma_px) * homomorphicNoiseGain();
+  stats_.clip_limit = std::clamp(p.clip.output_noise_target / std::max(stats_.homomorphic_noise, 1e-6), p.clip.min_clip,
+                                 cfg_.clahe.clip_limit);
+  clahe_.apply(homo8_, dst, n, stats_.clip_limit);
+  stats_.noise_sigma_out = noiseOf(dst, n);
+  // CLAHE's steepest tile curve has a slope of about the clip limit.
+  stats_.output_noise_bound = stats_.clip_limit * stats_.homomorphic_noise;
+  if (p.decision.max_output_noise > 0 && stats_.output_noise_bound > p.decision.max_output_noise) {
+    stats_.decision = Decision::kTooNoisy;
+    return false;
+  }
+  stats_.decision = Decision::kEnhanced;
+  return true;
 }
 
 void StereoEnhancer::runHomomorphicReference(const cv::Mat* in, cv::Mat* out, int n) {
@@ -76,11 +169,12 @@ StereoImages StereoEnhancer::process(const StereoImages& in) {
   stats_ = EnhanceStats{};
   stats_.requested = cfg_.mode;
   Mode mode = cfg_.mode;
-  if (mode == Mode::kAuto) {
-    stats_.mean_grey = pooledMean(src, n);
+  stats_.noise_sigma_in = noiseOf(src, n);
+  if (mode == Mode::kAuto || mode == Mode::kNoiseAware) {
+    poolStats(src, n);
     if (dark_ && stats_.mean_grey > cfg_.auto_mode.dark_leave_mean) dark_ = false;
     if (!dark_ && stats_.mean_grey < cfg_.auto_mode.dark_enter_mean) dark_ = true;
-    mode = dark_ ? Mode::kCombined : Mode::kBypass;
+    if (mode == Mode::kAuto) mode = dark_ ? Mode::kCombined : Mode::kBypass;
   }
   stats_.dark = dark_;
   stats_.applied = mode;
@@ -97,6 +191,7 @@ StereoImages StereoEnhancer::process(const StereoImages& in) {
       break;
     case Mode::kClahe:
       clahe_.apply(src, dst, n);
+      stats_.clip_limit = cfg_.clahe.clip_limit;
       break;
     case Mode::kHomomorphic:
       runHomomorphicFast(src, dst, n);
@@ -104,13 +199,29 @@ StereoImages StereoEnhancer::process(const StereoImages& in) {
     case Mode::kCombined:
       runHomomorphicFast(src, homo8_, n);
       clahe_.apply(homo8_, dst, n);
+      stats_.clip_limit = cfg_.clahe.clip_limit;
       break;
     case Mode::kReference:
       runHomomorphicReference(src, homo8_, n);
       clahe_.apply(homo8_, dst, n);
+      stats_.clip_limit = cfg_.clahe.clip_limit;
+      break;
+    case Mode::kNoiseAware:
+      if (!runNoiseAware(src, dst, n)) {
+        dst[0] = in.cam0;
+        dst[1] = in.cam1;
+        stats_.applied = Mode::kBypass;
+        stats_.clip_limit = 0.0;
+      }
       break;
     case Mode::kAuto:
       break;  // resolved above
+  }
+  stats_.enhanced = stats_.applied != Mode::kBypass;
+  if (!stats_.enhanced) {
+    stats_.noise_sigma_out = stats_.noise_sigma_in;
+  } else if (mode != Mode::kNoiseAware) {
+    stats_.noise_sigma_out = noiseOf(dst, n);
   }
   out.cam0 = dst[0];
   if (n == 2) out.cam1 = dst[1];

@@ -14,18 +14,47 @@
 #include "common/types.h"
 #include "enhance/enhance_config.h"
 #include "enhance/homomorphic_filter.h"
+#include "enhance/noise_suppression.h"
 #include "enhance/stereo_clahe.h"
 #include "enhance/tone_mapping.h"
 
 namespace lmsckf::enhance {
 
+/// Why Mode::kNoiseAware did or did not enhance a pair.
+enum class Decision {
+  kModeFixed,  ///< another mode than kNoiseAware: no decision taken
+  kNotDark,    ///< pooled mean grey above the auto: hysteresis -> bypass
+  kNoSignal,   ///< SNR below noise_aware.decision.min_snr -> bypass
+  kEnhanced,   ///< enhanced
+  kTooNoisy,   ///< output noise above noise_aware.decision.max_output_noise -> input passed through
+};
+const char* toString(Decision d);
+
+/// Per-pair statistics (for the tracker and the status topic). Noise levels are
+/// the larger of the two cameras', in grey levels, measured with
+/// lmsckf::noiseSigmaGrey (step noise_aware.noise_step) in every mode.
 struct EnhanceStats {
   Mode requested = Mode::kAuto;
   Mode applied = Mode::kBypass;  ///< what was actually done (kAuto resolves to kCombined or kBypass)
-  double mean_grey = 0.0;        ///< pooled mean grey of the input pair (computed in kAuto only)
-  bool dark = false;             ///< kAuto's hysteresis state after this pair
+  double mean_grey = 0.0;        ///< pooled mean grey of the input pair (kAuto and kNoiseAware)
+  bool dark = false;             ///< the hysteresis state after this pair (kAuto and kNoiseAware)
   Stretch stretch;               ///< 8-bit mapping used (homomorphic modes)
   double time_ms = 0.0;          ///< wall time of process()
+  bool enhanced = false;         ///< the output differs from the input (not bypassed)
+  Decision decision = Decision::kModeFixed;
+  double noise_sigma_in = 0.0;  ///< input noise
+  /// Output noise as noiseSigmaGrey reads it (what the tracker's noise gate sees;
+  /// it reads little of the correlated noise a denoising blur leaves).
+  double noise_sigma_out = 0.0;
+  /// kNoiseAware: predicted standard deviation of the noise after the blur and the
+  /// homomorphic stage at the pooled median grey (before CLAHE).
+  double homomorphic_noise = 0.0;
+  /// kNoiseAware: clip_limit x homomorphic_noise, the bound on the output noise
+  /// (CLAHE's steepest curve has a slope of about the clip limit).
+  double output_noise_bound = 0.0;
+  double snr = 0.0;               ///< kNoiseAware: sqrt(max(var - sigma^2, 0)) / sigma of the pooled grey values
+  double denoise_sigma_px = 0.0;  ///< kNoiseAware: blur applied before the filter (0 = none)
+  double clip_limit = 0.0;        ///< CLAHE clip limit used (0 = no CLAHE)
 };
 
 /// Throws InputError(name, ...) unless `img` is a non-empty CV_8UC1 image.
@@ -50,14 +79,22 @@ class StereoEnhancer {
   void reset() { dark_ = false; }
 
  private:
-  void runHomomorphicFast(const cv::Mat* in, cv::Mat* out, int n);
+  void runHomomorphicFast(const cv::Mat* in, cv::Mat* out, int n, const cv::Mat* mapped = nullptr);
+  /// Mode::kNoiseAware on src -> dst; returns false when the pair is to be passed through.
+  bool runNoiseAware(const cv::Mat* src, cv::Mat* dst, int n);
+  /// d(8-bit homomorphic output)/d(input grey) at the pooled median (after runHomomorphicFast).
+  double homomorphicNoiseGain() const;
+  void poolStats(const cv::Mat* in, int n);
+  double noiseOf(const cv::Mat* img, int n) const;
   void runHomomorphicReference(const cv::Mat* in, cv::Mat* out, int n);
-  double pooledMean(const cv::Mat* in, int n) const;
   cv::Mat outputBuffer(int i, cv::Size size);
 
   EnhanceConfig cfg_;
   FastHomomorphic fast_;
   StereoClahe clahe_;
+  FixedPointBlur blur_;
+  cv::Mat blur16_[2];
+  double pooled_var_ = 0.0, pooled_median_ = 0.0;
   bool dark_ = false;
   EnhanceStats stats_;
   std::vector<uint32_t> hist_;

@@ -3,7 +3,7 @@
 # section of pipeline.yaml. Every key is optional (these are the defaults);
 # unknown keys are errors. See docs/enhance.md for how the values were chosen.
 
-# reference | fast (= combined) | combined | homomorphic | clahe | bypass | auto
+# reference | fast (= combined) | combined | homomorphic | clahe | bypass | auto | noise_aware
 mode: auto
 
 # Homomorphic filter in the DCT domain (paper eqs. 2-6):
@@ -30,3 +30,18 @@ auto:
   dark_enter_mean: 30     # switch on below this mean grey
   dark_leave_mean: 45     # switch off above this one (hysteresis)
   sample_step: 4          # the mean uses every 4th row and column
+
+# mode noise_aware: the combined filter made noise-aware (docs/enhance.md, "Noise-aware mode");
+# values chosen on the TUNING family (synthetic noisy dark frames, darkened real EuRoC frames)
+noise_aware:
+  noise_step: 4             # the noise estimator samples every 4th row and column
+  denoise:                  # Gaussian blur before the high-emphasis branch, sigma from the measured noise:
+    target_log_noise: 0.04  #   blur until the noise at the median grey, in ln(1 + I), falls to this
+    min_sigma_px: 0.5       #   smaller blurs are skipped
+    max_sigma_px: 2.0       #   cap (detail loss)
+  clip:                     # CLAHE clip = output_noise_target / predicted noise after the homomorphic stage,
+    output_noise_target: 8  #   clamped to [min_clip, clahe.clip_limit]
+    min_clip: 1
+  decision:                 # enhance while dark (auto: hysteresis above) and
+    min_snr: 0.5            #   signal std / noise sigma of the pooled grey values >= this;
+    max_output_noise: 24    #   pass through when the predicted output noise exceeds this (0 = no check)

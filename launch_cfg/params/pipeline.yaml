@@ -11,7 +11,7 @@ pipeline:
   bias_correction: true   # --no-bias-correction overrides
 
 enhance:
-  mode: auto              # enhance only while the pair is dark (hysteresis on mean grey)
+  mode: auto              # enhance only while the pair is dark (hysteresis on mean grey); noise_aware: docs/enhance.md
 
 tracker: {}
 

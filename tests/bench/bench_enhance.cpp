@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <random>
 
 #include "common/test_paths.h"
+#include "enhance/darkening.h"
 #include "enhance/stereo_enhancer.h"
 
 using namespace lmsckf;
@@ -29,13 +29,10 @@ cv::Mat loadFrame(int cam) {
 }
 
 cv::Mat darken(const cv::Mat& img, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, 1.5);
-  cv::Mat out(img.size(), CV_8UC1);
-  for (int y = 0; y < img.rows; ++y)
-    for (int x = 0; x < img.cols; ++x)
-      out.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(0.15 * img.at<uint8_t>(y, x) + n(rng));
-  return out;
+  DarkeningModel m;
+  m.gain = 0.15;
+  m.read_sigma = 1.5;
+  return darkenImage(img, m, seed);
 }
 
 const StereoImages& pair(bool dark) {

@@ -1,4 +1,5 @@
 lmsckf_gtest(NAME test_enhance
   SOURCES test_enhance_config.cpp test_homomorphic_filter.cpp test_stereo_clahe.cpp test_stereo_enhancer.cpp
-          test_image_quality.cpp test_enhance_cli.cpp test_tone_mapping.cpp test_enhance_data.h
+          test_image_quality.cpp test_enhance_cli.cpp test_tone_mapping.cpp test_noise_aware.cpp test_evaluation_table.cpp
+          test_enhance_data.h
   DEPS lmsckf_enhance opencv_imgcodecs opencv_video)

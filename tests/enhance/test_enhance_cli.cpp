@@ -63,7 +63,8 @@ TEST(EnhanceCli, EvalPrintsTheTableRows) {
   std::string text;
   ASSERT_EQ(cli.run("--eval --no-reference-path --darken 0.15,1.5 --in " + lmsckf::test::excerptImages(0)[0], &text), 0)
       << text;
-  for (const char* m : {"| original |", "| clahe |", "| homomorphic |", "| combined |", "FAST threshold 20"})
+  for (const char* m : {"| original |", "| clahe |", "| homomorphic |", "| combined |", "| noise_aware |",
+                        "FAST threshold 20", "SSIM >= clahe"})
     EXPECT_NE(text.find(m), std::string::npos) << m << "\n" << text;
 }
 

@@ -61,7 +61,45 @@ TEST(EnhanceConfig, ErrorsNameTheKey) {
 }
 
 TEST(EnhanceConfig, ModeNamesRoundTrip) {
-  for (Mode m : {Mode::kBypass, Mode::kClahe, Mode::kHomomorphic, Mode::kCombined, Mode::kReference, Mode::kAuto})
+  for (Mode m : {Mode::kBypass, Mode::kClahe, Mode::kHomomorphic, Mode::kCombined, Mode::kReference, Mode::kAuto,
+                 Mode::kNoiseAware})
     EXPECT_EQ(parseMode(toString(m)), m);
   EXPECT_THROW(parseMode("nonsense"), ConfigError);
+}
+
+TEST(EnhanceConfig, ReadsAndValidatesTheNoiseAwareKeys) {
+  const EnhanceConfig c = EnhanceConfig::fromYaml(ConfigNode::parse(
+      "mode: noise_aware\nnoise_aware:\n  noise_step: 2\n  denoise: {target_log_noise: 0.1, min_sigma_px: 0.3, "
+      "max_sigma_px: 1.5}\n  clip: {output_noise_target: 6, min_clip: 1.5}\n  decision: {min_snr: 2, "
+      "max_output_noise: 20}\n"));
+  EXPECT_EQ(c.mode, Mode::kNoiseAware);
+  EXPECT_EQ(c.noise_aware.noise_step, 2);
+  EXPECT_DOUBLE_EQ(c.noise_aware.denoise.target_log_noise, 0.1);
+  EXPECT_DOUBLE_EQ(c.noise_aware.denoise.min_sigma_px, 0.3);
+  EXPECT_DOUBLE_EQ(c.noise_aware.denoise.max_sigma_px, 1.5);
+  EXPECT_DOUBLE_EQ(c.noise_aware.clip.output_noise_target, 6.0);
+  EXPECT_DOUBLE_EQ(c.noise_aware.clip.min_clip, 1.5);
+  EXPECT_DOUBLE_EQ(c.noise_aware.decision.min_snr, 2.0);
+  EXPECT_DOUBLE_EQ(c.noise_aware.decision.max_output_noise, 20.0);
+
+  EXPECT_NE(
+      configErrorOf("noise_aware: {denoise: {target_log_noise: 0}}\n").find("noise_aware.denoise.target_log_noise"),
+      std::string::npos);
+  EXPECT_NE(configErrorOf("noise_aware: {denoise: {min_sigma_px: 2, max_sigma_px: 1}}\n")
+                .find("noise_aware.denoise.max_sigma_px"),
+            std::string::npos);
+  EXPECT_NE(configErrorOf("noise_aware: {clip: {min_clip: 5}}\n").find("noise_aware.clip.min_clip"), std::string::npos);
+  EXPECT_NE(configErrorOf("noise_aware: {decision: {min_snr: -1}}\n").find("noise_aware.decision.min_snr"),
+            std::string::npos);
+  EXPECT_NE(configErrorOf("noise_aware: {decision: {snr: 1}}\n").find("noise_aware.decision.snr"), std::string::npos);
+  EXPECT_NE(configErrorOf("noise_aware: {noise_step: 0}\n").find("noise_aware.noise_step"), std::string::npos);
+
+  EnhanceConfig bad;
+  bad.noise_aware.clip.min_clip = 8;  // above clahe.clip_limit 4
+  try {
+    bad.validate("test");
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("noise_aware.clip.min_clip"), std::string::npos) << e.what();
+  }
 }

@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "common/test_paths.h"
+#include "enhance/darkening.h"
 
 namespace lmsckf::test {
 
@@ -24,17 +24,13 @@ inline std::vector<std::string> excerptImages(int cam) {
   return out;
 }
 
-/// The synthetic low light of docs/enhance.md: round(gain * I + N(0, sigma^2)), clamped.
+/// The synthetic low light of docs/enhance.md: round(gain * I + N(0, sigma^2)), clamped
+/// (enhance::darkenImage with read noise only, noise from std::mt19937(seed)).
 inline cv::Mat darkenImage(const cv::Mat& mono8, double gain, double sigma, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, sigma);
-  cv::Mat out(mono8.size(), CV_8UC1);
-  for (int y = 0; y < mono8.rows; ++y)
-    for (int x = 0; x < mono8.cols; ++x) {
-      const double v = gain * mono8.at<uint8_t>(y, x) + noise(rng);
-      out.at<uint8_t>(y, x) = static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
-    }
-  return out;
+  enhance::DarkeningModel m;
+  m.gain = gain;
+  m.read_sigma = sigma;
+  return enhance::darkenImage(mono8, m, seed);
 }
 
 }  // namespace lmsckf::test

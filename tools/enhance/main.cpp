@@ -11,15 +11,15 @@
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "common/config.h"
 #include "common/error.h"
+#include "enhance/darkening.h"
 #include "enhance/enhance_config.h"
 #include "enhance/enhancement_evaluation.h"
+#include "enhance/evaluation_table.h"
 #include "enhance/image_quality.h"
 #include "enhance/stereo_enhancer.h"
 
@@ -32,15 +32,16 @@ namespace {
 void usage() {
   std::cerr << "usage:\n"
                "  lmsckf_enhance --in FILE|DIR --out FILE|DIR [--in1 DIR --out1 DIR] [--config FILE] [--mode M]\n"
-               "                 [--d0 X] [--darken GAIN,SIGMA[,SEED]] [--timing]\n"
+               "                 [--d0 X] [--darken GAIN,SIGMA[,SEED[,SHOT]]] [--timing]\n"
                "  lmsckf_enhance --eval --in FILE|DIR [--in ...] [--ref FILE] [--config FILE] [--d0 X]\n"
                "                 [--median-target M] [--fast-threshold T] [--crop N] [--mask-blue] [--darken "
                "GAIN,SIGMA[,SEED]]\n"
                "                 [--no-reference-path] [--side-by-side PNG] [--sbs-width W] [--stats]\n"
-               "modes: reference | fast | combined | homomorphic | clahe | bypass | auto\n"
+               "modes: reference | fast | combined | homomorphic | clahe | bypass | auto | noise_aware\n"
                "  --in1/--out1    right-camera folder (pairs matched by file name, enhanced together)\n"
                "  --median-target M  override homomorphic.median_target (0 = linear stretch only)\n"
-               "  --darken g,s    synthetic low light: out = round(g * I + N(0, s^2)), clamped (seed default 1)\n"
+               "  --darken g,s[,seed[,k]]  simulated dark sensor: out = round(g I + N(0, s^2 + k g I)), clamped\n"
+               "                  (read noise s, shot noise k grey levels per electron; seed default 1)\n"
                "  --timing        print CPU time per call and, for --mode auto, the time combined would take\n"
                "  --eval          Table 1 (FAST corners, real share) and Table 2 (MSE/PSNR/SSIM vs --ref) rows;\n"
                "                  without --ref the undarkened input is the reference (needs --darken)\n"
@@ -92,39 +93,6 @@ cv::Mat readGrey(const fs::path& p, cv::Mat* blue_mask = nullptr) {
   return img;
 }
 
-struct Darken {
-  bool on = false;
-  double gain = 1, sigma = 0;
-  unsigned seed = 1;
-};
-
-cv::Mat darken(const cv::Mat& mono8, const Darken& d, unsigned salt) {
-  if (!d.on) return mono8;
-  std::mt19937 rng(d.seed * 7919u + salt);
-  std::normal_distribution<double> noise(0.0, d.sigma);
-  cv::Mat out(mono8.size(), CV_8UC1);
-  for (int y = 0; y < mono8.rows; ++y)
-    for (int x = 0; x < mono8.cols; ++x) {
-      const double v = d.gain * mono8.at<uint8_t>(y, x) + (d.sigma > 0 ? noise(rng) : 0.0);
-      out.at<uint8_t>(y, x) = static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
-    }
-  return out;
-}
-
-Darken parseDarken(const std::string& s) {
-  Darken d;
-  d.on = true;
-  std::stringstream ss(s);
-  std::string item;
-  std::vector<double> v;
-  while (std::getline(ss, item, ',')) v.push_back(std::stod(item));
-  if (v.size() < 2 || v.size() > 3) throw InputError("--darken", "expects GAIN,SIGMA[,SEED]");
-  d.gain = v[0];
-  d.sigma = v[1];
-  if (v.size() == 3) d.seed = static_cast<unsigned>(v[2]);
-  return d;
-}
-
 void writeImage(const fs::path& p, const cv::Mat& img) {
   if (p.has_parent_path()) fs::create_directories(p.parent_path());
   if (!cv::imwrite(p.string(), img)) throw InputError(p.string(), "cannot write image");
@@ -136,8 +104,13 @@ struct Args {
   double d0 = -1, median_target = -1;
   int fast_threshold = 20, crop = 0, sbs_width = 376;
   bool eval = false, timing = false, mask_blue = false, reference_path = true, stats = false;
-  Darken dark;
+  bool darken = false;
+  DarkeningModel dark;
 };
+
+cv::Mat darkenIf(const Args& a, const cv::Mat& mono8, unsigned salt) {
+  return a.darken ? darkenImage(mono8, a.dark, darkeningSeed(a.dark, salt)) : mono8;
+}
 
 int runProcess(const Args& a, const EnhanceConfig& cfg) {
   if (a.in.size() != 1) throw InputError("--in", "give exactly one --in for processing");
@@ -153,13 +126,13 @@ int runProcess(const Args& a, const EnhanceConfig& cfg) {
   for (size_t i = 0; i < left.size(); ++i) {
     StereoImages in;
     in.t_ns = static_cast<int64_t>(i);
-    in.cam0 = darken(readGrey(left[i]), a.dark, static_cast<unsigned>(2 * i));
+    in.cam0 = darkenIf(a, readGrey(left[i]), static_cast<unsigned>(2 * i));
     if (stereo) {
       const fs::path right = fs::path(a.in1) / left[i].filename();
       if (!fs::exists(right)) {
         std::cerr << "lmsckf_enhance: " << right << " missing, left image processed alone\n";
       } else {
-        in.cam1 = darken(readGrey(right), a.dark, static_cast<unsigned>(2 * i + 1));
+        in.cam1 = darkenIf(a, readGrey(right), static_cast<unsigned>(2 * i + 1));
       }
     }
     const double t0 = threadCpuMs();
@@ -213,33 +186,15 @@ cv::Mat hconcatLabelled(const std::vector<cv::Mat>& imgs, const std::vector<std:
   return out;
 }
 
-/// Histogram summary of one 8-bit image inside `mask`: where the output range goes (diagnosis of
-/// low-contrast outputs that FAST at a fixed threshold cannot use).
 void printHistogramStats(const std::string& name, const std::string& method, const cv::Mat& img, const cv::Mat& mask) {
-  int hist[256] = {0};
-  int n = 0;
-  for (int y = 0; y < img.rows; ++y)
-    for (int x = 0; x < img.cols; ++x)
-      if (mask.at<uint8_t>(y, x)) ++hist[img.at<uint8_t>(y, x)], ++n;
-  auto pct = [&](double p) {
-    const int rank = static_cast<int>(p / 100.0 * (n - 1));
-    int cum = 0;
-    for (int v = 0; v < 256; ++v)
-      if ((cum += hist[v]) > rank) return v;
-    return 255;
-  };
-  int levels = 0;
-  for (int v = 0; v < 256; ++v) levels += hist[v] > 0;
-  cv::Scalar m, sd;
-  cv::meanStdDev(img, m, sd, mask);
+  const HistogramSummary h = histogramSummary(img, mask);
   std::printf("| %s | %s | %.1f | %.1f | %d / %d / %d / %d / %d | %.3f | %.3f | %d |\n", name.c_str(), method.c_str(),
-              m[0], sd[0], pct(1), pct(10), pct(50), pct(90), pct(99), static_cast<double>(hist[0]) / n,
-              static_cast<double>(hist[255]) / n, levels);
+              h.mean, h.stddev, h.p1, h.p10, h.p50, h.p90, h.p99, h.share_at_0, h.share_at_255, h.levels);
 }
 
 int runEval(const Args& a, const EnhanceConfig& cfg) {
   if (a.in.empty()) throw InputError("--in", "--eval needs at least one --in");
-  if (a.ref.empty() && !a.dark.on) throw InputError("--ref", "--eval needs --ref (or --darken: reference = input)");
+  if (a.ref.empty() && !a.darken) throw InputError("--ref", "--eval needs --ref (or --darken: reference = input)");
   cv::Mat ref_blue;
   cv::Mat ref_fixed;
   if (!a.ref.empty()) ref_fixed = readGrey(a.ref, &ref_blue);
@@ -253,76 +208,68 @@ int runEval(const Args& a, const EnhanceConfig& cfg) {
       cfg.homomorphic.c, cfg.homomorphic.stretch_low_pct, cfg.homomorphic.stretch_high_pct,
       cfg.homomorphic.median_target, cfg.clahe.clip_limit, cfg.clahe.tiles_x, cfg.clahe.tiles_y);
   std::printf(
-      "| input | mean grey | method | FAST corners | x original | real | real share | MSE | PSNR dB | SSIM |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  std::map<std::string, std::vector<double>> ratio, share, ssim_v, psnr_v;
-  std::vector<std::string> order;
+      "| input | mean grey | method | FAST corners | x original | real | real share | MSE | PSNR dB | SSIM | noise "
+      "sigma |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<FrameEvaluation> evals;
   bool sbs_done = false;
   unsigned salt = 0;
   for (const std::string& in_arg : a.in) {
     for (const fs::path& p : listImages(in_arg)) {
       cv::Mat blue;
-      cv::Mat src = readGrey(p, &blue);
-      cv::Mat ref = ref_fixed.empty() ? src : ref_fixed;
-      cv::Mat dark = darken(src, a.dark, salt++);
-      if (ref.size() != dark.size()) throw InputError(p.string(), "size differs from the reference");
-      cv::Mat mask(dark.size(), CV_8UC1, cv::Scalar(255));
+      const cv::Mat src = readGrey(p, &blue);
+      const cv::Mat ref = ref_fixed.empty() ? src : ref_fixed;
+      cv::Mat ignore;
       if (a.mask_blue) {
-        cv::Mat b = blue.clone();
-        if (!ref_blue.empty()) b |= ref_blue;
-        cv::dilate(b, b, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(9, 9)));
-        mask.setTo(0, b);
+        ignore = blue.clone();
+        if (!ref_blue.empty() && ref_blue.size() == ignore.size()) ignore |= ref_blue;
       }
-      if (a.crop > 0) {
-        const cv::Rect r(a.crop, a.crop, dark.cols - 2 * a.crop, dark.rows - 2 * a.crop);
-        dark = dark(r).clone();
-        ref = ref(r).clone();
-        mask = mask(r).clone();
-      }
-      opt.valid_mask = mask;
-      const std::vector<MethodResult> res = evaluateMethods(dark, ref, cfg, opt);
-      const double mean = cv::mean(dark)[0];
+      const EvaluationFrame frame =
+          prepareEvaluationFrame(p.filename().string(), darkenIf(a, src, salt++), ref, a.crop, ignore);
+      evals.push_back(evaluateFrame(frame, cfg, opt));
+      const std::vector<MethodResult>& res = evals.back().methods;
       const double orig = std::max(1, res[0].corners);
-      for (const MethodResult& m : res) {
-        std::printf("| %s | %.1f | %s | %d | %.2f | %d | %.3f | %.1f | %.2f | %.3f |\n", p.filename().c_str(), mean,
-                    m.method.c_str(), m.corners, m.corners / orig, m.real_corners, m.realShare(), m.mse, m.psnr,
-                    m.ssim);
-        if (!ratio.count(m.method)) order.push_back(m.method);
-        ratio[m.method].push_back(m.corners / orig);
-        share[m.method].push_back(m.realShare());
-        ssim_v[m.method].push_back(m.ssim);
-        psnr_v[m.method].push_back(m.psnr);
-      }
+      for (const MethodResult& m : res)
+        std::printf("| %s | %.1f | %s | %d | %.2f | %d | %.3f | %.1f | %.2f | %.3f | %.2f |\n", frame.name.c_str(),
+                    frame.mean_grey, m.method.c_str(), m.corners, m.corners / orig, m.real_corners, m.realShare(),
+                    m.mse, m.psnr, m.ssim, m.noise_sigma);
       if (a.stats) {
         EnhanceConfig hc = cfg;
         hc.mode = Mode::kHomomorphic;
         StereoEnhancer he(hc);
-        he.processImage(dark);
+        he.processImage(frame.dark);
         const Stretch& st = he.lastStats().stretch;
+        EnhanceConfig nc = cfg;
+        nc.mode = Mode::kNoiseAware;
+        StereoEnhancer ne(nc);
+        ne.processImage(frame.dark);
+        const EnhanceStats& ns = ne.lastStats();
         std::printf(
-            "stats %s: homomorphic 8-bit mapping g_lo %.4g, g_hi %.4g (g = exp(h)-1), gamma %.3f\n"
+            "stats %s: homomorphic 8-bit mapping g_lo %.4g, g_hi %.4g (g = exp(h)-1), gamma %.3f; noise_aware: %s, "
+            "noise in %.2f out %.2f, snr %.2f, blur %.2f px, homomorphic noise %.2f, clip %.2f, bound %.2f\n"
             "| input | method | mean | std | p1 / p10 / p50 / p90 / p99 | share at 0 | share at 255 | levels |\n",
-            p.filename().c_str(), st.g_lo, st.g_hi, st.gamma);
-        for (const MethodResult& m : res) printHistogramStats(p.filename().string(), m.method, m.image, mask);
+            frame.name.c_str(), st.g_lo, st.g_hi, st.gamma, toString(ns.decision), ns.noise_sigma_in,
+            ns.noise_sigma_out, ns.snr, ns.denoise_sigma_px, ns.homomorphic_noise, ns.clip_limit,
+            ns.output_noise_bound);
+        for (const MethodResult& m : res) printHistogramStats(frame.name, m.method, m.image, frame.mask);
       }
       if (!a.side_by_side.empty() && !sbs_done) {
-        writeImage(a.side_by_side, hconcatLabelled({res[0].image, res[1].image, res[2].image, res[3].image},
-                                                   {"original", "CLAHE", "homomorphic", "combined"}, a.sbs_width));
+        writeImage(a.side_by_side,
+                   hconcatLabelled({res[0].image, res[1].image, res[2].image, res[3].image, res[4].image},
+                                   {"original", "CLAHE", "homomorphic", "combined", "noise_aware"}, a.sbs_width));
         sbs_done = true;
       }
     }
   }
-  auto mean = [](const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += x;
-    return v.empty() ? 0.0 : s / v.size();
-  };
+  const std::vector<MethodSummary> sum = summarize(evals);
   std::printf(
-      "\nsummary over %zu input(s): | method | mean corners x original | mean real share | mean PSNR | mean SSIM |\n",
-      ratio.begin()->second.size());
-  for (const std::string& m : order)
-    std::printf("| %s | %.2f | %.3f | %.2f | %.3f |\n", m.c_str(), mean(ratio[m]), mean(share[m]), mean(psnr_v[m]),
-                mean(ssim_v[m]));
+      "\nsummary over %zu input(s): | method | mean corners x original | mean real share | mean PSNR | mean SSIM | "
+      "mean noise sigma | SSIM > original | SSIM >= clahe | real share >= clahe |\n",
+      evals.size());
+  for (const MethodSummary& m : sum)
+    std::printf("| %s | %.2f | %.3f | %.2f | %.3f | %.2f | %d/%d | %d/%d | %d/%d |\n", m.method.c_str(),
+                m.mean_corner_ratio, m.mean_real_share, m.mean_psnr, m.mean_ssim, m.mean_noise_sigma,
+                m.ssim_above_original, m.frames, m.ssim_at_least_clahe, m.frames, m.share_at_least_clahe, m.frames);
   return 0;
 }
 
@@ -363,9 +310,10 @@ int main(int argc, char** argv) {
         a.sbs_width = std::stoi(value());
       else if (k == "--side-by-side")
         a.side_by_side = value();
-      else if (k == "--darken")
-        a.dark = parseDarken(value());
-      else if (k == "--eval")
+      else if (k == "--darken") {
+        a.dark = parseDarkening(value());
+        a.darken = true;
+      } else if (k == "--eval")
         a.eval = true;
       else if (k == "--timing")
         a.timing = true;
