@@ -70,7 +70,7 @@ struct AutoParams {
 struct DenoiseParams {
   double target_log_noise = 0.04;  ///< log-domain noise the blur aims at (chosen on the TUNING family)
   double min_sigma_px = 0.5;       ///< smaller blurs are not applied
-  double max_sigma_px = 2.0;       ///< cap (detail loss)
+  double max_sigma_px = 3.0;       ///< cap (detail loss)
 };
 
 /// kNoiseAware, CLAHE clip from the noise: CLAHE's steepest tile curve has a slope
@@ -92,7 +92,7 @@ struct DecisionParams {
 };
 
 struct NoiseAwareParams {
-  int noise_step = 4;  ///< noiseSigmaGrey sampling step (both images, input and output)
+  int noise_step = 8;  ///< noiseSigmaGrey sampling step (both images, input and output)
   DenoiseParams denoise;
   NoiseClipParams clip;
   DecisionParams decision;

@@ -25,9 +25,9 @@ constexpr int kBlurScale = 16;
 /// below min_sigma_px, capped at max_sigma_px.
 double denoiseSigmaPx(double sigma_log, double target, double min_sigma_px, double max_sigma_px);
 
-/// Separable Gaussian blur (radius ceil(3 sigma), at most 6; integer weights
-/// summing to 256 per axis; BORDER_REFLECT_101) of a CV_8UC1 image into CV_16UC1
-/// holding kBlurScale x the blurred value, rounded. sigma_px in (0, 4].
+/// Separable Gaussian blur (integer weights summing to 16 per axis, taps that
+/// round to 0 dropped, radius at most 6; BORDER_REFLECT_101) of a CV_8UC1 image
+/// into CV_16UC1 holding kBlurScale x the blurred value, rounded. sigma_px in (0, 4].
 /// Reuses its buffers; not thread-safe.
 class FixedPointBlur {
  public:
@@ -39,10 +39,9 @@ class FixedPointBlur {
  private:
   void setKernel(double sigma_px);
   double sigma_ = -1;
-  std::vector<int> w_;  ///< 2 r + 1 weights, sum 256
+  std::vector<int> w_;  ///< 2 r + 1 weights, sum 16
   std::vector<uint8_t> row_pad_;
-  std::vector<uint32_t> acc_;
-  cv::Mat horiz_;  ///< CV_16U, 256 x grey
+  cv::Mat horiz_;  ///< CV_16U, 16 x grey
 };
 
 }  // namespace lmsckf::enhance

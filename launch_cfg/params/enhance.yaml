@@ -34,11 +34,11 @@ auto:
 # mode noise_aware: the combined filter made noise-aware (docs/enhance.md, "Noise-aware mode");
 # values chosen on the TUNING family (synthetic noisy dark frames, darkened real EuRoC frames)
 noise_aware:
-  noise_step: 4             # the noise estimator samples every 4th row and column
+  noise_step: 8             # the noise estimator samples every 8th row and column (the tracker's step)
   denoise:                  # Gaussian blur before the high-emphasis branch, sigma from the measured noise:
     target_log_noise: 0.04  #   blur until the noise at the median grey, in ln(1 + I), falls to this
     min_sigma_px: 0.5       #   smaller blurs are skipped
-    max_sigma_px: 2.0       #   cap (detail loss)
+    max_sigma_px: 3.0       #   cap (detail loss; the weights are sixteenths, so sigma 2 blurs like 1.6)
   clip:                     # CLAHE clip = output_noise_target / predicted noise after the homomorphic stage,
     output_noise_target: 8  #   clamped to [min_clip, clahe.clip_limit]
     min_clip: 1

@@ -1,6 +1,6 @@
 // Timing of the enhancement paths on real 752x480 EuRoC V1_01 stereo pairs
 // (bundled excerpt), darkened as in docs/enhance.md. Run on one core:
-//   taskset -c 0 build/bin/bench_enhance --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   taskset -c 1 build/bin/bench_enhance --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Compare every path with ClaheOnlyPair/OpenCvClahePair of the same run: the
 // machine is shared, absolute times move with the load, ratios much less.
 #include <benchmark/benchmark.h>
@@ -35,6 +35,21 @@ cv::Mat darken(const cv::Mat& img, unsigned seed) {
   return darkenImage(img, m, seed);
 }
 
+// The issue-14 sensor: mean grey ~9, noise sigma ~2.5 (shot + read noise).
+const StereoImages& noisyPair() {
+  static const StereoImages p = [] {
+    DarkeningModel m;
+    m.gain = 0.065;
+    m.read_sigma = 1.5;
+    m.shot_dn = 0.5;
+    StereoImages q;
+    q.cam0 = darkenImage(loadFrame(0), m, 1);
+    q.cam1 = darkenImage(loadFrame(1), m, 2);
+    return q;
+  }();
+  return p;
+}
+
 const StereoImages& pair(bool dark) {
   static const StereoImages bright = [] {
     StereoImages p;
@@ -49,6 +64,17 @@ const StereoImages& pair(bool dark) {
     return p;
   }();
   return dark ? dark_pair : bright;
+}
+
+void runOn(benchmark::State& state, Mode mode, const StereoImages& in, const char* what) {
+  EnhanceConfig cfg;
+  cfg.mode = mode;
+  StereoEnhancer e(cfg);
+  for (auto _ : state) {
+    StereoImages out = e.process(in);
+    benchmark::DoNotOptimize(out.cam0.data);
+  }
+  state.SetLabel(std::string(toString(e.lastStats().applied)) + ", " + what);
 }
 
 void runMode(benchmark::State& state, Mode mode, bool dark) {
@@ -82,6 +108,19 @@ void AutoOnDarkPair(benchmark::State& s) {
   runMode(s, Mode::kAuto, true);
 }
 
+void NoiseAwareDarkPair(benchmark::State& s) {
+  runOn(s, Mode::kNoiseAware, pair(true), "dark pair");
+}
+void NoiseAwareNoisyPair(benchmark::State& s) {
+  runOn(s, Mode::kNoiseAware, noisyPair(), "noisy dark pair");
+}
+void FastCombinedNoisyPair(benchmark::State& s) {
+  runOn(s, Mode::kCombined, noisyPair(), "noisy dark pair");
+}
+void NoiseAwareOnBrightPair(benchmark::State& s) {
+  runOn(s, Mode::kNoiseAware, pair(false), "bright pair");
+}
+
 void OpenCvClahePair(benchmark::State& state) {
   cv::Ptr<cv::CLAHE> clahe = cv::createCLAHE(4.0, cv::Size(8, 8));
   const StereoImages& in = pair(true);
@@ -106,6 +145,10 @@ BENCHMARK(ClaheOnlyPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min"
 BENCHMARK(OpenCvClahePair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
 BENCHMARK(AutoOnBrightPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
 BENCHMARK(AutoOnDarkPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+BENCHMARK(NoiseAwareDarkPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+BENCHMARK(NoiseAwareNoisyPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+BENCHMARK(FastCombinedNoisyPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+BENCHMARK(NoiseAwareOnBrightPair)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
 
 int main(int argc, char** argv) {
   // One core means one thread: OpenCV's pool would otherwise run part of

@@ -117,12 +117,14 @@ TEST(FixedPointBlur, KeepsFlatImagesFlatAndDividesNoiseAsPredicted) {
     cv::meanStdDev(noisy, m0, sd0);
     EXPECT_NEAR(sd[0] / sd0[0], blur.noiseGain(s), 0.05 * blur.noiseGain(s)) << "sigma " << s;
     EXPECT_NEAR(blur.noiseGain(s), 1.0 / (2.0 * std::sqrt(M_PI) * s), 0.15 / s) << "sigma " << s;
-    // Same as OpenCV's float Gaussian blur (reflect-101) to a fraction of a grey level.
+    // Close to OpenCV's Gaussian blur (reflect-101): the weights are quantized to sixteenths.
     cv::Mat ref;
     cv::GaussianBlur(noisy, ref, cv::Size(0, 0), s, s, cv::BORDER_REFLECT_101);
-    cv::Mat ref_f;
+    cv::Mat ref_f, diff;
     ref.convertTo(ref_f, CV_32F);
-    EXPECT_LT(cv::norm(f, ref_f, cv::NORM_INF), 1.6) << "sigma " << s;  // ref is rounded to 8 bits
+    cv::absdiff(f, ref_f, diff);
+    EXPECT_LT(cv::mean(diff)[0], 0.6) << "sigma " << s;  // on noise of sigma 10; ref is rounded to 8 bits
+    EXPECT_LT(cv::norm(f, ref_f, cv::NORM_INF), 4.0) << "sigma " << s;
   }
   EXPECT_DOUBLE_EQ(denoiseSigmaPx(0.01, 0.05, 0.5, 2.0), 0.0);  // below min: no blur
   EXPECT_NEAR(denoiseSigmaPx(0.3, 0.1, 0.5, 2.0), 0.3 / (0.2 * std::sqrt(M_PI)), 1e-12);
