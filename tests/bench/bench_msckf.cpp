@@ -10,6 +10,7 @@
 #include <ctime>
 #include <vector>
 
+#include "common/statistics.h"
 #include "dataset/calibration.h"
 #include "msckf/estimator.h"
 #include "msckf/sim.h"
@@ -59,7 +60,7 @@ void runSequence(benchmark::State& state, const MsckfConfig& cfg) {
   double sum = 0.0;
   for (const double v : ms) sum += v;
   state.counters["frame_mean_ms"] = ms.empty() ? 0.0 : sum / static_cast<double>(ms.size());
-  state.counters["frame_p99_ms"] = ms.empty() ? 0.0 : ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+  state.counters["frame_p99_ms"] = lmsckf::percentile(ms, 99.0).value_or(0.0);
   state.counters["frame_max_ms"] = ms.empty() ? 0.0 : ms.back();
   state.counters["features_per_frame"] =
       features / static_cast<double>(sim.frames.size()) / static_cast<double>(state.iterations());

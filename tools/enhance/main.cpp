@@ -16,6 +16,7 @@
 
 #include "common/config.h"
 #include "common/error.h"
+#include "common/statistics.h"
 #include "enhance/darkening.h"
 #include "enhance/enhance_config.h"
 #include "enhance/enhancement_evaluation.h"
@@ -148,10 +149,7 @@ int runProcess(const Args& a, const EnhanceConfig& cfg) {
     if (stereo && !a.out1.empty() && out.hasCam1()) writeImage(fs::path(a.out1) / left[i].filename(), out.cam1);
   }
   if (a.timing) {
-    auto median = [](std::vector<double> v) {
-      std::sort(v.begin(), v.end());
-      return v.empty() ? 0.0 : v[v.size() / 2];
-    };
+    auto median = [](const std::vector<double>& v) { return lmsckf::upperMedian(v).value_or(0.0); };
     double total = 0;
     for (double t : cpu_ms) total += t;
     std::printf("frames: %zu (%s), mode %s, applied:", left.size(), stereo ? "stereo pairs" : "single images",
