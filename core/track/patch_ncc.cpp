@@ -64,4 +64,11 @@ bool znccAccepts(const ZnccResult& z, double threshold, double noise_var_a, doub
   return z.zncc >= threshold * std::min(factor, 1.0);
 }
 
+bool ZnccGate::accepts(const float* a, const float* b, int n, double threshold, double noise_var_a,
+                       double noise_var_b) const {
+  const ZnccResult z = znccWithVariances(a, b, n);
+  if (!noise_aware) return z.zncc >= threshold;
+  return znccAccepts(z, threshold, noise_var_a, noise_var_b, min_factor);
+}
+
 }  // namespace lmsckf::track

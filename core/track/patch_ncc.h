@@ -40,4 +40,13 @@ double bilinearNoiseGain(const cv::Point2f& p);
 /// With zero noise this is zncc >= threshold.
 bool znccAccepts(const ZnccResult& z, double threshold, double noise_var_a, double noise_var_b, double min_factor);
 
+/// The tracker's appearance test of two patches: znccAccepts when
+/// noise_aware (zncc_noise_aware, zncc_noise_min_factor), else zncc >= threshold.
+struct ZnccGate {
+  bool noise_aware = true;
+  double min_factor = 0.8;
+  /// a, b: n values each; noise_var_a / _b: their noise variances (grey levels^2).
+  bool accepts(const float* a, const float* b, int n, double threshold, double noise_var_a, double noise_var_b) const;
+};
+
 }  // namespace lmsckf::track

@@ -4,6 +4,26 @@
 
 namespace lmsckf::track {
 
+RansacConfig RansacConfig::fromYaml(const ConfigNode& n) {
+  RansacConfig c;
+  n.readInRange("threshold_px", c.threshold_px, 0.01, 100.0);
+  n.readInRange("max_iterations", c.max_iterations, 1, 100000);
+  n.readInRange("confidence", c.confidence, 0.5, 0.999999);
+  n.readInRange("static_motion_px", c.static_motion_px, 0.0, 100.0);
+  n.finish();
+  return c;
+}
+
+LandmarkCheckConfig LandmarkCheckConfig::fromYaml(const ConfigNode& n) {
+  LandmarkCheckConfig c;
+  n.read("enabled", c.enabled);
+  n.readInRange("gate_cam0_px", c.gate_cam0_px, 0.1, 1000.0);
+  n.readInRange("gate_cam1_px", c.gate_cam1_px, 0.1, 1000.0);
+  n.readInRange("min_count", c.min_count, 3, 100000);
+  n.finish();
+  return c;
+}
+
 TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   TrackerConfig c;
   n.readInRange("grid_rows", c.grid_rows, 1, 64);
@@ -40,14 +60,8 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("stereo_new_min_zncc", c.stereo_new_min_zncc, 0.0, 1.0);
   n.readInRange("stereo_new_lr_check_px", c.stereo_new_lr_check_px, 0.0, 100.0);
   n.read("require_stereo_for_new", c.require_stereo_for_new);
-  n.read("landmark_check", c.landmark_check);
-  n.readInRange("landmark_gate_cam0_px", c.landmark_gate_cam0_px, 0.1, 1000.0);
-  n.readInRange("landmark_gate_cam1_px", c.landmark_gate_cam1_px, 0.1, 1000.0);
-  n.readInRange("landmark_min_count", c.landmark_min_count, 3, 100000);
-  n.readInRange("ransac_threshold_px", c.ransac_threshold_px, 0.01, 100.0);
-  n.readInRange("ransac_max_iterations", c.ransac_max_iterations, 1, 100000);
-  n.readInRange("ransac_confidence", c.ransac_confidence, 0.5, 0.999999);
-  n.readInRange("ransac_static_motion_px", c.ransac_static_motion_px, 0.0, 100.0);
+  c.landmark_check = LandmarkCheckConfig::fromYaml(n.child("landmark_check"));
+  c.ransac = RansacConfig::fromYaml(n.child("ransac"));
   n.readInRange("imu_max_gap_s", c.imu_max_gap_s, 1e-4, 10.0);
   n.readInRange("imu_buffer_size", c.imu_buffer_size, 10, 10000000);
   n.readInRange("max_track_age", c.max_track_age, 0, 1000000);
@@ -68,10 +82,10 @@ void TrackerConfig::validate(const std::string& source) const {
   if (max_features < 1) bad("max_features must be >= 1");
   if (fast_threshold < 1 || fast_threshold > 254) bad("fast_threshold must be in [1, 254]");
   if (detect_border_px < 3) bad("detect_border_px must be >= 3 (FAST needs a 3 px ring)");
-  if (!(stereo_epipolar_px > 0.0) || !(ransac_threshold_px > 0.0) || !(forward_backward_px > 0.0))
+  if (!(stereo_epipolar_px > 0.0) || !(ransac.threshold_px > 0.0) || !(forward_backward_px > 0.0))
     bad("thresholds must be positive");
-  if (!(ransac_confidence > 0.0 && ransac_confidence < 1.0)) bad("ransac_confidence must be in (0, 1)");
-  if (ransac_max_iterations < 1) bad("ransac_max_iterations must be >= 1");
+  if (!(ransac.confidence > 0.0 && ransac.confidence < 1.0)) bad("ransac.confidence must be in (0, 1)");
+  if (ransac.max_iterations < 1) bad("ransac.max_iterations must be >= 1");
   if (!(imu_max_gap_s > 0.0)) bad("imu_max_gap_s must be positive");
   for (const double z : {temporal_min_zncc, birth_min_zncc, stereo_min_zncc, stereo_new_min_zncc})
     if (!(z >= 0.0 && z <= 1.0))
@@ -79,9 +93,9 @@ void TrackerConfig::validate(const std::string& source) const {
   if (!(new_min_signal_share >= 0.0 && new_min_signal_share <= 1.0)) bad("new_min_signal_share must be in [0, 1]");
   if (!(birth_max_drift_px > 0.0)) bad("birth_max_drift_px must be positive");
   if (!(zncc_noise_min_factor >= 0.0 && zncc_noise_min_factor <= 1.0)) bad("zncc_noise_min_factor must be in [0, 1]");
-  if (!(landmark_gate_cam0_px > 0.0) || !(landmark_gate_cam1_px > 0.0))
-    bad("landmark_gate_cam0_px and landmark_gate_cam1_px must be positive");
-  if (landmark_min_count < 3) bad("landmark_min_count must be >= 3 (a pose needs three points)");
+  if (!(landmark_check.gate_cam0_px > 0.0) || !(landmark_check.gate_cam1_px > 0.0))
+    bad("landmark_check.gate_cam0_px and landmark_check.gate_cam1_px must be positive");
+  if (landmark_check.min_count < 3) bad("landmark_check.min_count must be >= 3 (a pose needs three points)");
   if (imu_buffer_size < 10) bad("imu_buffer_size must be >= 10");
 }
 

@@ -8,6 +8,38 @@
 
 namespace lmsckf::track {
 
+/// Temporal outlier rejection of one camera (temporal_ransac.h): gyro-aided
+/// two-point RANSAC, a fundamental-matrix RANSAC without the prior. YAML
+/// sub-map `ransac:` of the tracker.
+struct RansacConfig {
+  double threshold_px = 2.0;  ///< distance to the epipolar line (px)
+  int max_iterations = 100;
+  double confidence = 0.995;
+  /// Below this median rotation-compensated displacement (px) the camera is
+  /// treated as not translating: outliers are then points that moved at all.
+  double static_motion_px = 0.5;
+
+  /// Reads the keys of the sub-map (ranges checked, unknown keys rejected).
+  static RansacConfig fromYaml(const ConfigNode& node);
+};
+
+/// Multi-frame consistency of stereo tracks (landmark_check.h): every stereo
+/// track must stay consistent with one 3D point under a pose estimated from
+/// all tracks; catches occlusion-boundary corners that pass every two-view
+/// test. YAML sub-map `landmark_check:` of the tracker.
+struct LandmarkCheckConfig {
+  bool enabled = true;
+  double gate_cam0_px = 1.0;  ///< larger cam0 reprojection error: the track ends
+  /// larger cam1 reprojection error along the epipolar line (a disparity
+  /// error): the cam1 observation is dropped
+  double gate_cam1_px = 1.5;
+  int min_count = 12;  ///< fewer landmarks in view: no test this frame
+
+  /// Reads the keys of the sub-map (ranges checked, unknown keys rejected).
+  static LandmarkCheckConfig fromYaml(const ConfigNode& node);
+};
+
+/// Every parameter of StereoTracker; fromYaml reads launch_cfg/params/tracker.yaml.
 struct TrackerConfig {
   // --- Detection: FAST in a grid, only in cells that lack features ---------
   int grid_rows = 4;              ///< cells vertically
@@ -89,23 +121,12 @@ struct TrackerConfig {
   bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
 
   // --- Landmark check: multi-frame consistency (landmark_check.h) ----------
-  /// Every stereo track must stay consistent with one 3D point under a pose
-  /// estimated from all tracks; catches occlusion-boundary corners that pass
-  /// every two-view test.
-  bool landmark_check = true;
-  double landmark_gate_cam0_px = 1.0;  ///< larger cam0 reprojection error: the track ends
-  /// larger cam1 reprojection error along the epipolar line (a disparity
-  /// error): the cam1 observation is dropped
-  double landmark_gate_cam1_px = 1.5;
-  int landmark_min_count = 12;  ///< fewer landmarks in view: no test this frame
+  /// YAML sub-map `landmark_check:`.
+  LandmarkCheckConfig landmark_check;
 
   // --- Temporal outlier rejection: gyro-aided two-point RANSAC -------------
-  double ransac_threshold_px = 2.0;  ///< distance to the epipolar line (px)
-  int ransac_max_iterations = 100;
-  double ransac_confidence = 0.995;
-  /// Below this median rotation-compensated displacement (px) the camera is
-  /// treated as not translating: outliers are then points that moved at all.
-  double ransac_static_motion_px = 0.5;
+  /// YAML sub-map `ransac:` (cam0 and cam1 alike).
+  RansacConfig ransac;
 
   // --- Gyro prior -----------------------------------------------------------
   /// Longest allowed interval between IMU samples covering the frame interval;
@@ -116,6 +137,8 @@ struct TrackerConfig {
   // --- Track lifetime --------------------------------------------------------
   int max_track_age = 0;  ///< frames; 0 = unlimited (the backend decides)
 
+  /// Reads every key (absent = default), validates, rejects unknown keys;
+  /// throws ConfigError naming the file and the key.
   static TrackerConfig fromYaml(const ConfigNode& node);
   /// Range and consistency checks (fromYaml calls it; call it after editing fields in code).
   void validate(const std::string& source = "TrackerConfig") const;

@@ -43,16 +43,18 @@ require_stereo_for_new: true
 
 # Landmark check: each stereo track must stay one 3D point under a pose
 # estimated from all of them (catches occlusion-boundary corners)
-landmark_check: true
-landmark_gate_cam0_px: 1.0    # larger cam0 reprojection error: the track ends
-landmark_gate_cam1_px: 1.5    # larger cam1 error along the epipolar line (disparity): its cam1 observation is dropped
-landmark_min_count: 12        # fewer landmarks in view: no test this frame
+landmark_check:
+  enabled: true
+  gate_cam0_px: 1.0           # larger cam0 reprojection error: the track ends
+  gate_cam1_px: 1.5           # larger cam1 error along the epipolar line (disparity): its cam1 observation is dropped
+  min_count: 12               # fewer landmarks in view: no test this frame
 
 # Gyro-aided two-point RANSAC on both cameras
-ransac_threshold_px: 2.0
-ransac_max_iterations: 100
-ransac_confidence: 0.995
-ransac_static_motion_px: 0.5
+ransac:
+  threshold_px: 2.0           # distance to the epipolar line
+  max_iterations: 100
+  confidence: 0.995
+  static_motion_px: 0.5       # median rotation-compensated motion below this: the camera is not translating
 
 # Gyro prior
 imu_max_gap_s: 0.025

@@ -12,20 +12,20 @@
 #include "common/config.h"
 #include "enhance/stereo_enhancer.h"
 #include "synth/generator.h"
+#include "synth/truth_checker.h"
 #include "track/stereo_tracker.h"
-#include "track/synth_truth.h"
 
 namespace {
 
+using lmsckf::synth::SynthTruthChecker;
 using lmsckf::track::StereoTracker;
-using lmsckf::track::SynthTruthChecker;
 using lmsckf::track::TrackerConfig;
 
 struct Totals {
   long obs = 0, bad0 = 0, stereo = 0, bad1 = 0;
   int min_stereo_lit = 1 << 30;  ///< over frames with light >= 0.05 (after the first)
   long dark_stereo = 0;          ///< stereo matches summed over frames with light < 0.3
-  void add(const lmsckf::track::TruthFrameStats& t, const lmsckf::track::TrackerStats& s) {
+  void add(const lmsckf::synth::TruthFrameStats& t, const lmsckf::track::TrackerStats& s) {
     obs += t.observations, bad0 += t.bad_cam0, stereo += t.stereo, bad1 += t.bad_cam1;
     if (s.frame_index > 0 && t.light >= 0.05) min_stereo_lit = std::min(min_stereo_lit, s.stereo_matched);
     if (t.light < 0.3) dark_stereo += s.stereo_matched;
@@ -83,7 +83,7 @@ TEST(TrackerTruth, DifficultClipOutliersBelowOnePercentAndDarkEpisodeKeepsMatche
   // Per track (a track is one 3D point): RMS reprojection error > 2 px.
   for (const auto& [name, checker] :
        {std::pair<const char*, const SynthTruthChecker&>{"raw", truth_raw}, {"enhanced", truth_enh}}) {
-    const lmsckf::track::TruthTrackSummary ts = checker.trackSummary();
+    const lmsckf::synth::TruthTrackSummary ts = checker.trackSummary();
     std::printf("%s: %d tracks, RMS > 2 px %d (%.2f %%), some observation > 2 px %d (%.2f %%)\n", name, ts.tracks,
                 ts.rms_bad, 100.0 * ts.rms_bad / std::max(1, ts.tracks), ts.any_bad,
                 100.0 * ts.any_bad / std::max(1, ts.tracks));

@@ -39,11 +39,32 @@ TEST(TrackerConfig, ReadsKeys) {
   EXPECT_TRUE(n.birth_align_correct);
   EXPECT_DOUBLE_EQ(n.stereo_new_min_zncc, 0.9);
   const TrackerConfig l = TrackerConfig::fromYaml(ConfigNode::parse(
-      "landmark_check: false\nlandmark_gate_cam0_px: 3.5\nlandmark_gate_cam1_px: 2.5\nlandmark_min_count: 20\n"));
-  EXPECT_FALSE(l.landmark_check);
-  EXPECT_DOUBLE_EQ(l.landmark_gate_cam0_px, 3.5);
-  EXPECT_DOUBLE_EQ(l.landmark_gate_cam1_px, 2.5);
-  EXPECT_EQ(l.landmark_min_count, 20);
+      "landmark_check:\n  enabled: false\n  gate_cam0_px: 3.5\n  gate_cam1_px: 2.5\n  min_count: 20\n"));
+  EXPECT_FALSE(l.landmark_check.enabled);
+  EXPECT_DOUBLE_EQ(l.landmark_check.gate_cam0_px, 3.5);
+  EXPECT_DOUBLE_EQ(l.landmark_check.gate_cam1_px, 2.5);
+  EXPECT_EQ(l.landmark_check.min_count, 20);
+  const TrackerConfig r = TrackerConfig::fromYaml(ConfigNode::parse(
+      "ransac:\n  threshold_px: 1.5\n  max_iterations: 50\n  confidence: 0.99\n  static_motion_px: 0.25\n"));
+  EXPECT_DOUBLE_EQ(r.ransac.threshold_px, 1.5);
+  EXPECT_EQ(r.ransac.max_iterations, 50);
+  EXPECT_DOUBLE_EQ(r.ransac.confidence, 0.99);
+  EXPECT_DOUBLE_EQ(r.ransac.static_motion_px, 0.25);
+}
+
+TEST(TrackerConfig, SubMapErrorsNameTheNestedKey) {
+  // A misspelt key inside a sub-map, a sub-map given as a scalar, the old flat key.
+  for (const char* yaml : {"ransac:\n  treshold_px: 1\n", "landmark_check: true\n", "ransac_threshold_px: 2\n"}) {
+    try {
+      TrackerConfig::fromYaml(ConfigNode::parse(yaml, "tracker.yaml"));
+      FAIL() << "expected ConfigError for " << yaml;
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("tracker.yaml"), std::string::npos) << what;
+      const std::string key = std::string(yaml).substr(0, std::string(yaml).find(':'));
+      EXPECT_NE(what.find(key), std::string::npos) << what;
+    }
+  }
 }
 
 TEST(TrackerConfig, UnknownKeyIsAnErrorNamingIt) {
@@ -60,7 +81,7 @@ TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("fast_threshold: 0\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("klt_window_px: 14\n")), ConfigError);  // even
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("grid_min_per_cell: 9\ngrid_max_per_cell: 4\n")), ConfigError);
-  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("ransac_confidence: 1.5\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("ransac:\n  confidence: 1.5\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_epipolar_px: -1\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("pyramid_levels: abc\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_min_zncc: 1.5\n")), ConfigError);
@@ -69,12 +90,20 @@ TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("zncc_noise_min_factor: -0.5\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("new_min_signal_share: 2\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("birth_max_drift_px: 0\n")), ConfigError);
-  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("landmark_gate_cam1_px: 0\n")), ConfigError);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("landmark_check:\n  gate_cam1_px: 0\n")), ConfigError);
   try {
-    TrackerConfig::fromYaml(ConfigNode::parse("landmark_min_count: 2\n", "tracker.yaml"));
+    TrackerConfig::fromYaml(ConfigNode::parse("landmark_check:\n  min_count: 2\n", "tracker.yaml"));
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("landmark_min_count"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("landmark_check.min_count"), std::string::npos) << e.what();
+  }
+  TrackerConfig m;
+  m.landmark_check.min_count = 2;
+  try {
+    m.validate();
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("landmark_check.min_count"), std::string::npos) << e.what();
   }
   TrackerConfig c;
   c.klt_window_px = 4;

@@ -9,7 +9,6 @@ if(TARGET lmsckf_enhance AND EXISTS ${PROJECT_SOURCE_DIR}/core/enhance/stereo_en
   list(APPEND _defs LMSCKF_TRACK_WITH_ENHANCER=1)
 endif()
 if(TARGET lmsckf_synth AND EXISTS ${PROJECT_SOURCE_DIR}/core/synth/generator.h)
-  list(APPEND _srcs synth_truth.cpp)
   list(APPEND _deps lmsckf_synth)
   list(APPEND _defs LMSCKF_TRACK_WITH_SYNTH=1)
 endif()

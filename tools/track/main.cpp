@@ -18,7 +18,7 @@
 #include "track/stereo_tracker.h"
 #include "track_drawing.h"
 #ifdef LMSCKF_TRACK_WITH_SYNTH
-#include "synth_truth.h"
+#include "synth/truth_checker.h"
 #endif
 #ifdef LMSCKF_TRACK_WITH_ENHANCER
 #include "enhance/enhance_config.h"
@@ -124,10 +124,10 @@ int main(int argc, char** argv) {
     }
 #endif
 #ifdef LMSCKF_TRACK_WITH_SYNTH
-    std::unique_ptr<lmsckf::track::SynthTruthChecker> truth;
+    std::unique_ptr<lmsckf::synth::SynthTruthChecker> truth;
     std::ofstream truth_csv, truth_obs_csv;
     if (!truth_file.empty()) {
-      truth = std::make_unique<lmsckf::track::SynthTruthChecker>(
+      truth = std::make_unique<lmsckf::synth::SynthTruthChecker>(
           lmsckf::synth::SynthConfig::fromYaml(lmsckf::ConfigNode::loadFile(truth_file)), truth_px);
       if (!truth_out.empty()) {
         truth_csv.open(truth_out);
@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
       no_prior += (s.frame_index > 0 && !s.prior_used);
 #ifdef LMSCKF_TRACK_WITH_SYNTH
       if (truth) {
-        const lmsckf::track::TruthFrameStats ts = truth->check(ff);
+        const lmsckf::synth::TruthFrameStats ts = truth->check(ff);
         t_obs += ts.observations;
         t_bad0 += ts.bad_cam0;
         t_st += ts.stereo;
@@ -251,7 +251,7 @@ int main(int argc, char** argv) {
           << "truth: checked against the first pixel's ray only (no surface choice at occlusion boundaries): cam0 "
           << r_bad0 << " off (" << pct(r_bad0, t_obs) << " %), cam1 " << r_bad1 << " off (" << pct(r_bad1, t_st)
           << " %)\n";
-      const lmsckf::track::TruthTrackSummary ts = truth->trackSummary();
+      const lmsckf::synth::TruthTrackSummary ts = truth->trackSummary();
       std::cout << "truth: tracks with >= 2 checked observations: " << ts.tracks << ", RMS reprojection error > "
                 << truth_px << " px: " << ts.rms_bad << " (" << pct(ts.rms_bad, ts.tracks) << " %), some observation > "
                 << truth_px << " px: " << ts.any_bad << " (" << pct(ts.any_bad, ts.tracks) << " %)\n";

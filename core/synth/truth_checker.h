@@ -1,5 +1,6 @@
 #pragma once
-// Checks tracks of a lmsckf_synth sequence against the true geometry: the
+// Checks tracks of a lmsckf_synth sequence against the true geometry (used by
+// `lmsckf_track --synth-truth` and tests/track/test_track_truth): the
 // world point behind a track's first cam0 pixel (ray cast into the synthetic
 // scene) must reproject, at every later frame, within a threshold of the
 // tracked pixel in cam0 and, when stereo-matched, in cam1.
@@ -31,7 +32,7 @@
 #include "common/feature_frame.h"
 #include "synth/generator.h"
 
-namespace lmsckf::track {
+namespace lmsckf::synth {
 
 struct TruthFrameStats {
   int observations = 0;  ///< tracked observations (age >= 2) with a known landmark
@@ -67,13 +68,13 @@ class SynthTruthChecker {
   /// depth off the local plane (see isOcclusionBoundary) flag the track.
   static constexpr double kOcclusionRadiusPx = 2.0;
 
-  SynthTruthChecker(const synth::SynthConfig& config, double threshold_px);
+  SynthTruthChecker(const SynthConfig& config, double threshold_px);
   TruthFrameStats check(const FeatureFrame& frame);
   /// Also write every checked observation (t_ns,id,age,u0,v0,u1,v1,err_cam0_px,
   /// err_cam1_px,err_cam1_now_px,occlusion,err_cam0_ray_px,err_cam1_ray_px;
   /// -1 = not checked; *_ray = against the first pixel's ray only).
   void dumpObservations(std::ostream* out) { dump_ = out; }
-  const synth::SyntheticWorld& world() const { return *world_; }
+  const SyntheticWorld& world() const { return *world_; }
   TruthTrackSummary trackSummary() const;
   /// True when the scene depth around cam0 pixel uv at t_ns is discontinuous
   /// (ray casts at kOcclusionRadiusPx/2 and kOcclusionRadiusPx in 8
@@ -94,10 +95,10 @@ class SynthTruthChecker {
     int n_err = 0;
     double sum_sq_err = 0.0, max_err = 0.0;
   };
-  std::unique_ptr<synth::SyntheticWorld> world_;
+  std::unique_ptr<SyntheticWorld> world_;
   double threshold_px_;
   std::ostream* dump_ = nullptr;
   std::map<uint64_t, Landmark> landmarks_;
 };
 
-}  // namespace lmsckf::track
+}  // namespace lmsckf::synth

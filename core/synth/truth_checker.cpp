@@ -1,12 +1,12 @@
-#include "synth_truth.h"
+#include "synth/truth_checker.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace lmsckf::track {
+namespace lmsckf::synth {
 
-SynthTruthChecker::SynthTruthChecker(const synth::SynthConfig& config, double threshold_px)
-    : world_(std::make_unique<synth::SyntheticWorld>(config)), threshold_px_(threshold_px) {}
+SynthTruthChecker::SynthTruthChecker(const SynthConfig& config, double threshold_px)
+    : world_(std::make_unique<SyntheticWorld>(config)), threshold_px_(threshold_px) {}
 
 bool SynthTruthChecker::isOcclusionBoundary(const Eigen::Vector2d& uv_px, int64_t t_ns) const {
   const Eigen::Isometry3d T_W_C0 = world_->T_W_C(0, world_->toSeconds(t_ns));
@@ -15,7 +15,7 @@ bool SynthTruthChecker::isOcclusionBoundary(const Eigen::Vector2d& uv_px, int64_
   // Inverse depth, not depth: it is affine in the (undistorted) image for a
   // plane, so the midpoint test below is exact for a slanted floor too.
   auto inverseDepth = [&](const Eigen::Vector2d& uv) {
-    synth::SceneHit hit;
+    SceneHit hit;
     if (!world_->scene().intersect(T_W_C0.translation(), T_W_C0.linear() * m.unproject(uv).normalized(), hit))
       return 0.0;  // no hit = infinitely far (the room is closed, so this does not happen)
     const double z = (T_C0_W * hit.p_W).z();
@@ -147,4 +147,4 @@ TruthTrackSummary SynthTruthChecker::trackSummary() const {
   return t;
 }
 
-}  // namespace lmsckf::track
+}  // namespace lmsckf::synth

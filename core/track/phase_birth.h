@@ -1,0 +1,43 @@
+#pragma once
+// Phase 2 of StereoTracker::track(): birth of new tracks in cam0.
+//  - prune(): max_track_age, then the per-cell budget and max_features (the
+//    longest tracks stay, S-MSCKF pruneGridFeatures);
+//  - detect(): FAST in the grid cells lacking tracks (grid_detector.h), away
+//    from live tracks and from blocked spots; each corner becomes a candidate
+//    (id 0) with its birth patch, unless the patch is mostly noise
+//    (new_min_signal_share);
+//  - block(): spots of candidates that found no stereo match are not
+//    searched again for detect_block_frames frames.
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "dataset/calibration.h"
+#include "track/frame_context.h"
+#include "track/tracker_config.h"
+
+namespace lmsckf::track {
+
+class BirthPhase {
+ public:
+  BirthPhase(const StereoCalibration& calibration, const TrackerConfig& config);
+
+  /// Ends tracks of ctx.tracks over the age limit or the grid budget
+  /// (stats.expired_age, pruned_grid).
+  void prune(FrameContext& ctx) const;
+  /// Appends new candidates (id 0, age 1) found in ctx.image0 (reads
+  /// noise_var0, frame_index; stats.detected, rejected_noisy_new).
+  void detect(FrameContext& ctx);
+  /// Remembers ctx.unmatched_new as blocked spots (when detect_block_frames > 0).
+  void block(const FrameContext& ctx);
+  /// Forgets the blocked spots.
+  void reset() { blocked_.clear(); }
+
+ private:
+  CameraModel model0_;
+  TrackerConfig config_;
+  /// Spots of recent candidates without a stereo match, with the frame index.
+  std::vector<std::pair<cv::Point2f, uint64_t>> blocked_;
+};
+
+}  // namespace lmsckf::track

@@ -1,0 +1,67 @@
+#pragma once
+// Phase 3 of StereoTracker::track(): stereo matching cam0 -> cam1 of every
+// track and candidate.
+//  1. seeds: the previous depth, else the median depth of the tracks in the
+//     candidate's grid cell (or of all tracks, or stereo_default_depth_m),
+//     projected through the stereo extrinsics and cam1's model;
+//  2. KLT in two passes: one pyramid level for tracks with a depth (seeded
+//     within a pixel or two), the full pyramid for the rest;
+//  3. candidates only: an ambiguity re-match from a near seed
+//     (stereo_ambiguity_depth_m) and a left-right check (stereo_new_lr_check_px);
+//  4. per match: epipolar distance (E = [t]x R), depth, ZNCC of the two patches;
+//  5. two-point RANSAC on cam1 (temporal_ransac.h) for tracks matched in both
+//     frames: a bad right observation loses only its cam1 part;
+//  6. candidates without a match are reported (ctx.unmatched_new) and, with
+//     require_stereo_for_new, removed.
+#include <random>
+#include <vector>
+
+#include "dataset/calibration.h"
+#include "track/frame_context.h"
+#include "track/klt.h"
+#include "track/patch_ncc.h"
+#include "track/tracker_config.h"
+
+namespace lmsckf::track {
+
+class StereoPhase {
+ public:
+  StereoPhase(const StereoCalibration& calibration, const TrackerConfig& config);
+
+  /// Matches ctx.tracks in ctx.pyr1 (nothing without cam1 or tracks: every
+  /// has_cam1 false). Reads ctx.prior (cam1 RANSAC), noise_var0/1; `rng`
+  /// drives the RANSAC.
+  void run(FrameContext& ctx, std::mt19937& rng);
+
+  /// Distance of a match to cam0's epipolar line in cam1 (px).
+  double epipolarPx(const Eigen::Vector2d& xy0, const Eigen::Vector2d& xy1) const;
+
+ private:
+  /// Step 1: cam1 seeds p1 for the cam0 pixels of ctx.tracks.
+  std::vector<cv::Point2f> seeds(const FrameContext& ctx) const;
+  /// Step 2: KLT from p0 into cam1, p1 = seeds in, matches out.
+  std::vector<uchar> kltTwoPass(const FrameContext& ctx, const std::vector<cv::Point2f>& p0,
+                                std::vector<cv::Point2f>& p1) const;
+  /// Step 3: per track, 1 when a candidate in `fresh` fails the ambiguity or
+  /// left-right test.
+  std::vector<uint8_t> ambiguousCandidates(const FrameContext& ctx, const std::vector<size_t>& fresh,
+                                           const std::vector<cv::Point2f>& p0,
+                                           const std::vector<cv::Point2f>& p1) const;
+  /// Step 4: sets has_cam1 / uv1 / xy1 / depth_m of the matches that pass.
+  void acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f>& p0, const std::vector<cv::Point2f>& p1,
+                     const std::vector<uchar>& status, const std::vector<uint8_t>& ambiguous);
+  /// Step 5: prev_has_cam1 / prev_xy1 = last frame's cam1 observation per track.
+  void rejectTemporalCam1(FrameContext& ctx, const std::vector<uint8_t>& prev_has_cam1,
+                          const std::vector<Eigen::Vector2d>& prev_xy1, std::mt19937& rng) const;
+
+  CameraModel model0_, model1_;
+  TrackerConfig config_;
+  Klt klt_;
+  ZnccGate zncc_;
+  Eigen::Matrix3d R_C1_C0_;
+  Eigen::Vector3d t_C1_C0_;
+  Eigen::Matrix3d E_;
+  std::vector<float> patch_a_, patch_b_;
+};
+
+}  // namespace lmsckf::track
