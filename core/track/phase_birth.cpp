@@ -53,7 +53,7 @@ void BirthPhase::detect(FrameContext& ctx) {
   for (const auto& b : blocked_) blocked.push_back(b.first);
   const std::vector<cv::Point2f> pts = detectInGrid(ctx.image0, existing, config_, nullptr, blocked);
   ctx.stats.detected = int(pts.size());
-  const int r = config_.klt_window_px / 2, side = 2 * r + 1;
+  const int r = config_.patch_window_px / 2, side = 2 * r + 1;
   const double noise_var0 = ctx.noise_var0;
   const bool keep_birth_patch = config_.birth_min_zncc > 0.0 || config_.birth_align;
   const bool check_signal = config_.new_min_signal_share > 0.0 && noise_var0 > 0.0;

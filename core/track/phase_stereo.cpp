@@ -176,7 +176,7 @@ void StereoPhase::acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f
   TrackerStats& stats = ctx.stats;
   const cv::Mat& img0 = ctx.pyr0[0];
   const cv::Mat& img1 = ctx.pyr1[0];
-  const int zr = config_.klt_window_px / 2, zn = (2 * zr + 1) * (2 * zr + 1);
+  const int zr = config_.patch_window_px / 2, zn = (2 * zr + 1) * (2 * zr + 1);
   patch_a_.resize(size_t(zn));
   patch_b_.resize(size_t(zn));
   for (size_t i = 0; i < ctx.tracks.size(); ++i) {

@@ -151,7 +151,7 @@ void TemporalPhase::checkAppearance(const std::vector<cv::Point2f>& p_prev, cons
   std::vector<Track>& cur = ctx.tracks;
   TrackerStats& stats = ctx.stats;
   std::vector<double> drift;
-  const int r = config_.klt_window_px / 2, n = (2 * r + 1) * (2 * r + 1);
+  const int r = config_.patch_window_px / 2, n = (2 * r + 1) * (2 * r + 1);
   patch_a_.resize(size_t(n));
   patch_b_.resize(size_t(n));
   const cv::Mat& img = ctx.pyr0[0];

@@ -15,7 +15,7 @@ namespace lmsckf::track {
 /// The cam0 patch (KLT window) where a track was born: the reference of the
 /// birth appearance test (birth_min_zncc) and of the birth alignment.
 struct BirthPatch {
-  std::vector<float> values;  ///< (2r+1)^2 grey values, row-major (r = klt_window_px / 2)
+  std::vector<float> values;  ///< (2r+1)^2 grey values, row-major (r = patch_window_px / 2)
   double noise_var = 0.0;     ///< noise variance of the sampled values (grey levels^2)
   bool has_align = false;     ///< `align` usable (textured, not an edge)
   AlignTemplate align;        ///< for birth_align

@@ -36,6 +36,7 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("detect_border_px", c.detect_border_px, 3, 200);
   n.readInRange("detect_block_frames", c.detect_block_frames, 0, 1000);
   n.readInRange("klt_window_px", c.klt_window_px, 5, 101);
+  n.readInRange("patch_window_px", c.patch_window_px, 5, 101);
   n.readInRange("pyramid_levels", c.pyramid_levels, 0, 8);
   n.readInRange("klt_max_iterations", c.klt_max_iterations, 1, 1000);
   n.readInRange("klt_epsilon", c.klt_epsilon, 1e-6, 1.0);
@@ -78,6 +79,7 @@ void TrackerConfig::validate(const std::string& source) const {
     bad("grid_min_per_cell (" + std::to_string(grid_min_per_cell) + ") must not exceed grid_max_per_cell (" +
         std::to_string(grid_max_per_cell) + ")");
   if (klt_window_px < 5 || klt_window_px % 2 == 0) bad("klt_window_px must be odd and >= 5");
+  if (patch_window_px < 5 || patch_window_px % 2 == 0) bad("patch_window_px must be odd and >= 5");
   if (pyramid_levels < 0 || pyramid_levels > 8) bad("pyramid_levels must be in [0, 8]");
   if (max_features < 1) bad("max_features must be >= 1");
   if (fast_threshold < 1 || fast_threshold > 254) bad("fast_threshold must be in [1, 254]");

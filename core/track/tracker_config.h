@@ -58,7 +58,13 @@ struct TrackerConfig {
   int detect_block_frames = 5;
 
   // --- KLT (cv::calcOpticalFlowPyrLK on precomputed pyramids) -------------
-  int klt_window_px = 15;  ///< square patch side (odd)
+  /// Square KLT window side (odd). KLT's cost grows with its area (see
+  /// docs/tracker.md, Timing, for what 11 instead of 15 buys and costs).
+  int klt_window_px = 15;
+  /// Side (odd) of the patches the appearance tests compare (ZNCC, birth
+  /// alignment): independent of the KLT window so that the gates keep their
+  /// statistics when the window shrinks for speed.
+  int patch_window_px = 15;
   int pyramid_levels = 3;  ///< max pyramid level (0 = no pyramid)
   int klt_max_iterations = 30;
   double klt_epsilon = 0.01;           ///< px, stop when the update is smaller

@@ -13,7 +13,8 @@ detect_border_px: 10
 detect_block_frames: 5      # candidates without a stereo match block their spot this many frames
 
 # Pyramidal KLT (pyramids built once per image, reused by every KLT call)
-klt_window_px: 15
+klt_window_px: 15            # KLT cost grows with the window area
+patch_window_px: 15          # patches of the appearance tests (ZNCC, birth alignment)
 pyramid_levels: 3
 klt_max_iterations: 30
 klt_epsilon: 0.01
@@ -22,8 +23,8 @@ forward_backward_check: true
 forward_backward_px: 1.0
 track_border_px: 3
 klt_gain_compensation: true # previous image rescaled to the current mean grey before KLT (light ramps)
-temporal_min_zncc: 0.9      # KLT window ZNCC, tracked vs previous patch (0 = off)
-birth_min_zncc: 0.95        # KLT window ZNCC, tracked vs the patch at the track's birth (0 = off)
+temporal_min_zncc: 0.9      # patch (patch_window_px) ZNCC, tracked vs previous patch (0 = off)
+birth_min_zncc: 0.95        # patch (patch_window_px) ZNCC, tracked vs the patch at the track's birth (0 = off)
 zncc_noise_aware: true      # scale the three ZNCC thresholds by what the image noise leaves a perfect match
 zncc_noise_min_factor: 0.8  # ... but never by less than this
 new_min_signal_share: 0.8   # new corners need this share of their patch variance to be signal, not noise (0 = off)
@@ -36,7 +37,7 @@ stereo_epipolar_px: 2.0
 stereo_default_depth_m: 0.0   # seed depth for new features; 0 = infinitely far
 stereo_ambiguity_depth_m: 0.0 # >0: new features matched again from a seed at this depth must agree; 0 = off
 stereo_min_depth_m: 0.1
-stereo_min_zncc: 0.92         # KLT window ZNCC, cam0 vs cam1 patch (0 = off)
+stereo_min_zncc: 0.92         # patch (patch_window_px) ZNCC, cam0 vs cam1 patch (0 = off)
 stereo_new_min_zncc: 0.92     # the same for a new feature's first match (occlusion-boundary corners)
 stereo_new_lr_check_px: 0.0   # a new match tracked back cam1 -> cam0 must return within this (px; 0 = off)
 require_stereo_for_new: true

@@ -79,7 +79,9 @@ TEST(TrackerConfig, UnknownKeyIsAnErrorNamingIt) {
 
 TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("fast_threshold: 0\n")), ConfigError);
-  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("klt_window_px: 14\n")), ConfigError);  // even
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("klt_window_px: 14\n")), ConfigError);    // even
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("patch_window_px: 14\n")), ConfigError);  // even
+  EXPECT_EQ(TrackerConfig::fromYaml(ConfigNode::parse("patch_window_px: 9\n")).patch_window_px, 9);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("grid_min_per_cell: 9\ngrid_max_per_cell: 4\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("ransac:\n  confidence: 1.5\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_epipolar_px: -1\n")), ConfigError);
