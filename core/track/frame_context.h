@@ -59,6 +59,9 @@ struct FrameContext {
   double mean_grey0 = 0.0;  ///< sparse mean grey of cam0 (0 when klt_gain_compensation is off)
   /// Image noise variances (grey levels^2; 0 when zncc_noise_aware is off).
   double noise_var0 = 0.0, noise_var1 = 0.0;
+  /// cam0 noise sigma (grey levels) for the noise-relative FAST threshold; 0
+  /// when neither zncc_noise_aware nor fast_noise_factor asks for it.
+  double noise_sigma0 = 0.0;
 
   RotationPrior prior;        ///< from TemporalPhase::rotationPrior; invalid on a first frame
   std::vector<Track> tracks;  ///< the working set, phase after phase

@@ -1,6 +1,7 @@
 #include "track/phase_birth.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "track/grid_detector.h"
 #include "track/patch_ncc.h"
@@ -8,7 +9,13 @@
 namespace lmsckf::track {
 
 BirthPhase::BirthPhase(const StereoCalibration& calibration, const TrackerConfig& config)
-    : model0_(calibration.cam0.model), config_(config) {}
+    : model0_(calibration.cam0.model), config_(config), detect_config_(config) {}
+
+int BirthPhase::fastThreshold(double noise_sigma0) const {
+  if (!(config_.fast_noise_factor > 0.0)) return config_.fast_threshold;
+  const int t = int(std::lround(config_.fast_noise_factor * std::max(0.0, noise_sigma0)));
+  return std::clamp(t, config_.fast_threshold_min, config_.fast_threshold);
+}
 
 void BirthPhase::prune(FrameContext& ctx) const {
   std::vector<Track>& tracks = ctx.tracks;
@@ -51,7 +58,8 @@ void BirthPhase::detect(FrameContext& ctx) {
                                 }),
                  blocked_.end());
   for (const auto& b : blocked_) blocked.push_back(b.first);
-  const std::vector<cv::Point2f> pts = detectInGrid(ctx.image0, existing, config_, nullptr, blocked);
+  detect_config_.fast_threshold = fastThreshold(ctx.noise_sigma0);
+  const std::vector<cv::Point2f> pts = detectInGrid(ctx.image0, existing, detect_config_, nullptr, blocked);
   ctx.stats.detected = int(pts.size());
   const int r = config_.patch_window_px / 2, side = 2 * r + 1;
   const double noise_var0 = ctx.noise_var0;

@@ -4,7 +4,8 @@
 //    longest tracks stay, S-MSCKF pruneGridFeatures);
 //  - detect(): FAST in the grid cells lacking tracks (grid_detector.h), away
 //    from live tracks and from blocked spots; each corner becomes a candidate
-//    (id 0) with its birth patch, unless the patch is mostly noise
+//    (id 0) with its birth patch (FAST threshold fixed or relative to the
+//    measured noise, fast_noise_factor), unless the patch is mostly noise
 //    (new_min_signal_share);
 //  - block(): spots of candidates that found no stereo match are not
 //    searched again for detect_block_frames frames.
@@ -26,16 +27,20 @@ class BirthPhase {
   /// (stats.expired_age, pruned_grid).
   void prune(FrameContext& ctx) const;
   /// Appends new candidates (id 0, age 1) found in ctx.image0 (reads
-  /// noise_var0, frame_index; stats.detected, rejected_noisy_new).
+  /// noise_var0, noise_sigma0, frame_index; stats.detected, rejected_noisy_new).
   void detect(FrameContext& ctx);
   /// Remembers ctx.unmatched_new as blocked spots (when detect_block_frames > 0).
   void block(const FrameContext& ctx);
   /// Forgets the blocked spots.
   void reset() { blocked_.clear(); }
+  /// The FAST threshold for a cam0 noise sigma (grey levels):
+  /// fast_threshold, or the noise-relative one when fast_noise_factor > 0.
+  int fastThreshold(double noise_sigma0) const;
 
  private:
   CameraModel model0_;
   TrackerConfig config_;
+  TrackerConfig detect_config_;  ///< config_ with this frame's FAST threshold
   /// Spots of recent candidates without a stereo match, with the frame index.
   std::vector<std::pair<cv::Point2f, uint64_t>> blocked_;
 };

@@ -32,6 +32,8 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("grid_max_per_cell", c.grid_max_per_cell, 1, 1000);
   n.readInRange("max_features", c.max_features, 1, 100000);
   n.readInRange("fast_threshold", c.fast_threshold, 1, 254);
+  n.readInRange("fast_noise_factor", c.fast_noise_factor, 0.0, 100.0);
+  n.readInRange("fast_threshold_min", c.fast_threshold_min, 1, 254);
   n.readInRange("min_distance_px", c.min_distance_px, 0.0, 500.0);
   n.readInRange("detect_border_px", c.detect_border_px, 3, 200);
   n.readInRange("detect_block_frames", c.detect_block_frames, 0, 1000);
@@ -83,6 +85,9 @@ void TrackerConfig::validate(const std::string& source) const {
   if (pyramid_levels < 0 || pyramid_levels > 8) bad("pyramid_levels must be in [0, 8]");
   if (max_features < 1) bad("max_features must be >= 1");
   if (fast_threshold < 1 || fast_threshold > 254) bad("fast_threshold must be in [1, 254]");
+  if (!(fast_noise_factor >= 0.0)) bad("fast_noise_factor must be >= 0");
+  if (fast_noise_factor > 0.0 && !(fast_threshold_min >= 1 && fast_threshold_min <= fast_threshold))
+    bad("fast_threshold_min must be in [1, fast_threshold]");
   if (detect_border_px < 3) bad("detect_border_px must be >= 3 (FAST needs a 3 px ring)");
   if (!(stereo_epipolar_px > 0.0) || !(ransac.threshold_px > 0.0) || !(forward_backward_px > 0.0))
     bad("thresholds must be positive");

@@ -42,12 +42,19 @@ struct LandmarkCheckConfig {
 /// Every parameter of StereoTracker; fromYaml reads launch_cfg/params/tracker.yaml.
 struct TrackerConfig {
   // --- Detection: FAST in a grid, only in cells that lack features ---------
-  int grid_rows = 4;              ///< cells vertically
-  int grid_cols = 5;              ///< cells horizontally
-  int grid_min_per_cell = 6;      ///< detect in a cell when it holds fewer tracks
-  int grid_max_per_cell = 10;     ///< budget: a cell never holds more (longest tracks kept)
-  int max_features = 200;         ///< total cap on live tracks
-  int fast_threshold = 10;        ///< FAST intensity threshold (grey levels)
+  int grid_rows = 4;           ///< cells vertically
+  int grid_cols = 5;           ///< cells horizontally
+  int grid_min_per_cell = 6;   ///< detect in a cell when it holds fewer tracks
+  int grid_max_per_cell = 10;  ///< budget: a cell never holds more (longest tracks kept)
+  int max_features = 200;      ///< total cap on live tracks
+  int fast_threshold = 10;     ///< FAST intensity threshold (grey levels)
+  /// FAST threshold relative to the measured cam0 noise sigma (the
+  /// common/image_noise.h estimate): round(fast_noise_factor x sigma), at least
+  /// fast_threshold_min, at most fast_threshold. A dark raw frame (grey ~17,
+  /// sigma ~1.2) then still finds its low-contrast corners; 0 = off (always
+  /// fast_threshold).
+  double fast_noise_factor = 0.0;
+  int fast_threshold_min = 4;     ///< floor of the noise-relative threshold (grey levels)
   double min_distance_px = 12.0;  ///< new corners keep this distance to any live track
   int detect_border_px = 10;      ///< no detection this close to the image border
   /// Candidates that found no stereo match block their spot for this many

@@ -54,7 +54,8 @@ struct TrackerStats {
   int rejected_landmark_cam0 = 0;             ///< tracks ended: inconsistent with their landmark in cam0
   int rejected_landmark_cam1 = 0;             ///< cam1 observations dropped: inconsistent with the landmark
 
-  // Image noise (grey levels, noiseSigmaGrey), for the noise-aware ZNCC tests; 0 when off
+  // Image noise (grey levels, noiseSigmaGrey), for the noise-aware ZNCC tests and the
+  // noise-relative FAST threshold (cam0); 0 when not estimated
   double noise_sigma_cam0 = 0.0, noise_sigma_cam1 = 0.0;
 
   // Output

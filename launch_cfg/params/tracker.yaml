@@ -7,7 +7,9 @@ grid_cols: 5
 grid_min_per_cell: 6        # detect in a cell holding fewer tracks than this
 grid_max_per_cell: 10       # a cell never holds more (longest tracks kept)
 max_features: 200
-fast_threshold: 10
+fast_threshold: 10          # grey levels; the most the noise-relative threshold may be
+fast_noise_factor: 0.0      # >0: FAST threshold = this x the measured cam0 noise sigma, clamped to [fast_threshold_min, fast_threshold]; 4 measured in docs/tracker.md
+fast_threshold_min: 4
 min_distance_px: 12.0
 detect_border_px: 10
 detect_block_frames: 5      # candidates without a stereo match block their spot this many frames

@@ -82,6 +82,8 @@ TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("klt_window_px: 14\n")), ConfigError);    // even
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("patch_window_px: 14\n")), ConfigError);  // even
   EXPECT_EQ(TrackerConfig::fromYaml(ConfigNode::parse("patch_window_px: 9\n")).patch_window_px, 9);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("fast_noise_factor: 4\nfast_threshold_min: 20\n")),
+               ConfigError);  // floor above fast_threshold
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("grid_min_per_cell: 9\ngrid_max_per_cell: 4\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("ransac:\n  confidence: 1.5\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_epipolar_px: -1\n")), ConfigError);

@@ -255,3 +255,29 @@ TEST(TrackerPhases, LandmarksEndTracksThatLeaveTheirPoint) {
     }
   }
 }
+
+TEST(TrackerPhases, BirthFastThresholdFollowsTheNoise) {
+  Rig rig;
+  EXPECT_EQ(BirthPhase(rig.calib, rig.config).fastThreshold(1.2), rig.config.fast_threshold);  // off by default
+  rig.config.fast_noise_factor = 4.0;
+  const BirthPhase birth(rig.calib, rig.config);
+  EXPECT_EQ(birth.fastThreshold(1.24), 5);                             // a dark raw frame
+  EXPECT_EQ(birth.fastThreshold(0.3), rig.config.fast_threshold_min);  // floor
+  EXPECT_EQ(birth.fastThreshold(20.0), rig.config.fast_threshold);     // an enhanced frame: never above
+  // On a darkened copy of the texture (contrast / 25) the lower threshold finds corners the fixed one misses.
+  cv::Mat dark;
+  rig.warp(Eigen::Matrix3d::Identity()).convertTo(dark, -1, 1.0 / 25.0, 2.0);
+  std::vector<cv::Mat> pyr0, pyr1;
+  rig.klt.buildPyramid(dark, pyr0, true);
+  size_t found[2];
+  for (const double k : {0.0, 4.0}) {
+    rig.config.fast_noise_factor = k;
+    BirthPhase b(rig.calib, rig.config);
+    FrameContext ctx(rig.images(dark, 0, cv::Mat()), 0, pyr0, pyr1);
+    ctx.noise_sigma0 = 1.2;
+    b.detect(ctx);
+    found[k > 0.0] = ctx.tracks.size();
+  }
+  EXPECT_LT(found[0], 10u) << found[1];
+  EXPECT_GT(found[1], 20u) << found[0];  // 0 vs 28 when written
+}
