@@ -8,14 +8,53 @@
 
 namespace lmsckf::track {
 
+/// Temporal outlier rejection of one camera (temporal_ransac.h): gyro-aided
+/// two-point RANSAC, a fundamental-matrix RANSAC without the prior. YAML
+/// sub-map `ransac:` of the tracker.
+struct RansacConfig {
+  double threshold_px = 2.0;  ///< distance to the epipolar line (px)
+  int max_iterations = 100;
+  double confidence = 0.995;
+  /// Below this median rotation-compensated displacement (px) the camera is
+  /// treated as not translating: outliers are then points that moved at all.
+  double static_motion_px = 0.5;
+
+  /// Reads the keys of the sub-map (ranges checked, unknown keys rejected).
+  static RansacConfig fromYaml(const ConfigNode& node);
+};
+
+/// Multi-frame consistency of stereo tracks (landmark_check.h): every stereo
+/// track must stay consistent with one 3D point under a pose estimated from
+/// all tracks; catches occlusion-boundary corners that pass every two-view
+/// test. YAML sub-map `landmark_check:` of the tracker.
+struct LandmarkCheckConfig {
+  bool enabled = true;
+  double gate_cam0_px = 1.0;  ///< larger cam0 reprojection error: the track ends
+  /// larger cam1 reprojection error along the epipolar line (a disparity
+  /// error): the cam1 observation is dropped
+  double gate_cam1_px = 1.5;
+  int min_count = 12;  ///< fewer landmarks in view: no test this frame
+
+  /// Reads the keys of the sub-map (ranges checked, unknown keys rejected).
+  static LandmarkCheckConfig fromYaml(const ConfigNode& node);
+};
+
+/// Every parameter of StereoTracker; fromYaml reads launch_cfg/params/tracker.yaml.
 struct TrackerConfig {
   // --- Detection: FAST in a grid, only in cells that lack features ---------
-  int grid_rows = 4;              ///< cells vertically
-  int grid_cols = 5;              ///< cells horizontally
-  int grid_min_per_cell = 6;      ///< detect in a cell when it holds fewer tracks
-  int grid_max_per_cell = 10;     ///< budget: a cell never holds more (longest tracks kept)
-  int max_features = 200;         ///< total cap on live tracks
-  int fast_threshold = 10;        ///< FAST intensity threshold (grey levels)
+  int grid_rows = 4;           ///< cells vertically
+  int grid_cols = 5;           ///< cells horizontally
+  int grid_min_per_cell = 6;   ///< detect in a cell when it holds fewer tracks
+  int grid_max_per_cell = 10;  ///< budget: a cell never holds more (longest tracks kept)
+  int max_features = 200;      ///< total cap on live tracks
+  int fast_threshold = 10;     ///< FAST intensity threshold (grey levels)
+  /// FAST threshold relative to the measured cam0 noise sigma (the
+  /// common/image_noise.h estimate): round(fast_noise_factor x sigma), at least
+  /// fast_threshold_min, at most fast_threshold. A dark raw frame (grey ~17,
+  /// sigma ~1.2) then still finds its low-contrast corners; 0 = off (always
+  /// fast_threshold).
+  double fast_noise_factor = 0.0;
+  int fast_threshold_min = 4;     ///< floor of the noise-relative threshold (grey levels)
   double min_distance_px = 12.0;  ///< new corners keep this distance to any live track
   int detect_border_px = 10;      ///< no detection this close to the image border
   /// Candidates that found no stereo match block their spot for this many
@@ -26,7 +65,13 @@ struct TrackerConfig {
   int detect_block_frames = 5;
 
   // --- KLT (cv::calcOpticalFlowPyrLK on precomputed pyramids) -------------
-  int klt_window_px = 15;  ///< square patch side (odd)
+  /// Square KLT window side (odd). KLT's cost grows with its area (see
+  /// docs/tracker.md, Timing, for what 11 instead of 15 buys and costs).
+  int klt_window_px = 15;
+  /// Side (odd) of the patches the appearance tests compare (ZNCC, birth
+  /// alignment): independent of the KLT window so that the gates keep their
+  /// statistics when the window shrinks for speed.
+  int patch_window_px = 15;
   int pyramid_levels = 3;  ///< max pyramid level (0 = no pyramid)
   int klt_max_iterations = 30;
   double klt_epsilon = 0.01;           ///< px, stop when the update is smaller
@@ -89,23 +134,12 @@ struct TrackerConfig {
   bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
 
   // --- Landmark check: multi-frame consistency (landmark_check.h) ----------
-  /// Every stereo track must stay consistent with one 3D point under a pose
-  /// estimated from all tracks; catches occlusion-boundary corners that pass
-  /// every two-view test.
-  bool landmark_check = true;
-  double landmark_gate_cam0_px = 1.0;  ///< larger cam0 reprojection error: the track ends
-  /// larger cam1 reprojection error along the epipolar line (a disparity
-  /// error): the cam1 observation is dropped
-  double landmark_gate_cam1_px = 1.5;
-  int landmark_min_count = 12;  ///< fewer landmarks in view: no test this frame
+  /// YAML sub-map `landmark_check:`.
+  LandmarkCheckConfig landmark_check;
 
   // --- Temporal outlier rejection: gyro-aided two-point RANSAC -------------
-  double ransac_threshold_px = 2.0;  ///< distance to the epipolar line (px)
-  int ransac_max_iterations = 100;
-  double ransac_confidence = 0.995;
-  /// Below this median rotation-compensated displacement (px) the camera is
-  /// treated as not translating: outliers are then points that moved at all.
-  double ransac_static_motion_px = 0.5;
+  /// YAML sub-map `ransac:` (cam0 and cam1 alike).
+  RansacConfig ransac;
 
   // --- Gyro prior -----------------------------------------------------------
   /// Longest allowed interval between IMU samples covering the frame interval;
@@ -116,6 +150,8 @@ struct TrackerConfig {
   // --- Track lifetime --------------------------------------------------------
   int max_track_age = 0;  ///< frames; 0 = unlimited (the backend decides)
 
+  /// Reads every key (absent = default), validates, rejects unknown keys;
+  /// throws ConfigError naming the file and the key.
   static TrackerConfig fromYaml(const ConfigNode& node);
   /// Range and consistency checks (fromYaml calls it; call it after editing fields in code).
   void validate(const std::string& source = "TrackerConfig") const;
