@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/math.h"
-#include "track/median.h"
+#include "common/statistics.h"
 
 namespace lmsckf::track {
 
@@ -147,7 +147,7 @@ LandmarkCheckResult LandmarkCheck::process(const Eigen::Matrix3d& R_Ccur_Cprev, 
       }
     }
   }
-  result.median_residual_px = median(r0_all);
+  result.median_residual_px = upperMedian(r0_all).value_or(-1.0);
   result.pose_trusted = has_pose_ && result.landmarks_used >= options_.min_landmarks &&
                         result.median_residual_px <= options_.max_median_residual_px;
 

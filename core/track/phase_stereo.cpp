@@ -4,8 +4,8 @@
 #include <cmath>
 #include <optional>
 
+#include "common/statistics.h"
 #include "track/grid_detector.h"
-#include "track/median.h"
 #include "track/stereo_geometry.h"
 #include "track/temporal_ransac.h"
 
@@ -56,7 +56,7 @@ void StereoPhase::run(FrameContext& ctx, std::mt19937& rng) {
   for (const Track& t : tracks)
     if (t.has_cam1) epi.push_back(epipolarPx(t.xy0, t.xy1));
   ctx.stats.stereo_matched = int(epi.size());
-  ctx.stats.stereo_epipolar_px_median = median(epi);
+  ctx.stats.stereo_epipolar_px_median = upperMedian(epi).value_or(-1.0);
 
   for (const Track& t : tracks)
     if (t.id == 0 && !t.has_cam1) ctx.unmatched_new.push_back(t.uv0);
@@ -83,9 +83,10 @@ std::vector<cv::Point2f> StereoPhase::seeds(const FrameContext& ctx) const {
       all_depths.push_back(tracks[i].depth_m);
     }
   std::vector<double> cell_seed(cell_depths.size(), config_.stereo_default_depth_m);
-  const double global_seed = all_depths.size() >= 5 ? median(all_depths) : config_.stereo_default_depth_m;
+  const double global_seed =
+      all_depths.size() >= 5 ? upperMedian(all_depths).value_or(-1.0) : config_.stereo_default_depth_m;
   for (size_t c = 0; c < cell_depths.size(); ++c)
-    cell_seed[c] = cell_depths[c].size() >= 2 ? median(cell_depths[c]) : global_seed;
+    cell_seed[c] = cell_depths[c].size() >= 2 ? upperMedian(cell_depths[c]).value_or(-1.0) : global_seed;
 
   std::vector<cv::Point2f> p1(n);
   for (size_t i = 0; i < n; ++i) {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "track/median.h"
+#include "common/statistics.h"
 #include "track/temporal_ransac.h"
 
 namespace lmsckf::track {
@@ -142,7 +142,7 @@ void TemporalPhase::run(const PreviousFrame& prev_frame, FrameContext& ctx, std:
   }
   checkAppearance(p_prev, (*prev_pyr)[0], prev_noise_var, prev_index, ctx);
   stats.tracked = int(ctx.tracks.size());
-  stats.prediction_error_px_median = median(pred_err);
+  stats.prediction_error_px_median = upperMedian(pred_err).value_or(-1.0);
 }
 
 void TemporalPhase::checkAppearance(const std::vector<cv::Point2f>& p_prev, const cv::Mat& prev_img,
@@ -192,7 +192,7 @@ void TemporalPhase::checkAppearance(const std::vector<cv::Point2f>& p_prev, cons
     ++out;
   }
   cur.resize(out);
-  stats.birth_drift_px_median = median(drift);
+  stats.birth_drift_px_median = upperMedian(drift).value_or(-1.0);
 }
 
 }  // namespace lmsckf::track

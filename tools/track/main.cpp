@@ -14,6 +14,7 @@
 
 #include "common/config.h"
 #include "common/error.h"
+#include "common/statistics.h"
 #include "dataset/euroc_dataset.h"
 #include "track/stereo_tracker.h"
 #include "track_drawing.h"
@@ -44,11 +45,10 @@ void usage() {
                "  --truth-obs FILE   every checked observation with its reprojection errors (CSV)\n";
 }
 
+// Upper median of the valid entries (the stats use -1 for "none").
 double median(std::vector<double> v) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return x < 0.0; }), v.end());
-  if (v.empty()) return -1.0;
-  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-  return v[v.size() / 2];
+  return lmsckf::upperMedian(std::move(v)).value_or(-1.0);
 }
 
 }  // namespace
