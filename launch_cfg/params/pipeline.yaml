@@ -11,7 +11,7 @@ pipeline:
   bias_correction: true   # --no-bias-correction overrides
 
 enhance:
-  mode: auto              # enhance only while the pair is dark (hysteresis on mean grey); noise_aware: docs/enhance.md
+  mode: noise_aware       # enhance only dark pairs with signal, denoised before the high-emphasis branch (docs/enhance.md); auto = the paper's combined filter while dark
 
 tracker: {}
 
