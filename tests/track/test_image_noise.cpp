@@ -2,8 +2,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "synthetic_rig.h"
 #include "common/image_noise.h"
+#include "synthetic_rig.h"
 
 using lmsckf::noiseSigmaGrey;
 
