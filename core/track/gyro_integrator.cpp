@@ -9,28 +9,23 @@
 namespace lmsckf::track {
 
 GyroIntegrator::GyroIntegrator(int capacity, double max_gap_s)
-    : capacity_(static_cast<size_t>(std::max(capacity, 2))), max_gap_ns_(toNanoseconds(max_gap_s)) {}
+    : samples_(static_cast<size_t>(std::max(capacity, 2))), max_gap_ns_(toNanoseconds(max_gap_s)) {}
 
 void GyroIntegrator::add(const ImuSample& s) {
   if (!s.gyro_radps.allFinite())
     throw InputError("imu", "gyro reading at t_ns=" + std::to_string(s.t_ns) + " is not finite");
-  if (!samples_.empty() && s.t_ns <= samples_.back().t_ns) {
-    ++dropped_;
-    return;
-  }
-  samples_.push_back({s.t_ns, s.gyro_radps});
-  while (samples_.size() > capacity_) samples_.pop_front();
+  samples_.add(s);  // a non-increasing stamp is dropped and counted there
 }
 
 void GyroIntegrator::discardBefore(int64_t t_ns) {
-  while (samples_.size() >= 2 && samples_[1].t_ns <= t_ns) samples_.pop_front();
+  samples_.discardBefore(t_ns);
 }
 
 Eigen::Vector3d GyroIntegrator::rateAt(size_t i, int64_t t_ns) const {
   // i: index of the last sample with stamp <= t_ns (or 0 if t_ns is before all).
-  const Sample& a = samples_[i];
+  const ImuSample& a = samples_[i];
   if (i + 1 >= samples_.size() || t_ns <= a.t_ns) return a.gyro_radps - bias_radps_;
-  const Sample& b = samples_[i + 1];
+  const ImuSample& b = samples_[i + 1];
   const double f = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
   return (1.0 - f) * a.gyro_radps + f * b.gyro_radps - bias_radps_;
 }
@@ -40,8 +35,7 @@ std::optional<Eigen::Matrix3d> GyroIntegrator::integrate(int64_t t0_ns, int64_t 
   if (t1_ns == t0_ns) return Eigen::Matrix3d::Identity();
   // Knots: t0, every sample stamp inside (t0, t1), t1. Each knot interval must
   // be bounded by samples no farther apart than max_gap (an IMU gap otherwise).
-  const auto first_after_t0 =
-      std::upper_bound(samples_.begin(), samples_.end(), t0_ns, [](int64_t t, const Sample& s) { return t < s.t_ns; });
+  const auto first_after_t0 = samples_.begin() + static_cast<std::ptrdiff_t>(samples_.upperBound(t0_ns));
   // Coverage at the ends: the nearest samples around t0 and t1.
   const int64_t before_t0 =
       (first_after_t0 == samples_.begin()) ? INT64_MIN : std::prev(first_after_t0)->t_ns;  // <= t0
@@ -61,8 +55,7 @@ std::optional<Eigen::Matrix3d> GyroIntegrator::integrate(int64_t t0_ns, int64_t 
   knots.push_back(t1_ns);
   // The last sample must reach t1 within max_gap.
   {
-    const auto first_after_t1 = std::upper_bound(samples_.begin(), samples_.end(), t1_ns,
-                                                 [](int64_t t, const Sample& s) { return t < s.t_ns; });
+    const auto first_after_t1 = samples_.begin() + static_cast<std::ptrdiff_t>(samples_.upperBound(t1_ns));
     const int64_t lo = (first_after_t1 == samples_.begin()) ? INT64_MIN : std::prev(first_after_t1)->t_ns;
     const int64_t hi = (first_after_t1 == samples_.end()) ? INT64_MAX : first_after_t1->t_ns;
     if (!hole_ok(lo, hi, t1_ns)) return std::nullopt;

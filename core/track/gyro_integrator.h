@@ -4,9 +4,9 @@
 // at t0), the rotation prior of the tracker.
 #include <Eigen/Core>
 #include <cstdint>
-#include <deque>
 #include <optional>
 
+#include "common/imu_buffer.h"
 #include "common/types.h"
 
 namespace lmsckf::track {
@@ -32,20 +32,14 @@ class GyroIntegrator {
   void discardBefore(int64_t t_ns);
 
   size_t size() const { return samples_.size(); }
-  uint64_t droppedSamples() const { return dropped_; }
+  uint64_t droppedSamples() const { return samples_.droppedSamples(); }
 
  private:
   Eigen::Vector3d rateAt(size_t i_before, int64_t t_ns) const;
 
-  struct Sample {
-    int64_t t_ns;
-    Eigen::Vector3d gyro_radps;
-  };
-  std::deque<Sample> samples_;
-  size_t capacity_;
+  ImuBuffer samples_;  ///< the core's one IMU buffer (ordering, capacity, dropped count)
   int64_t max_gap_ns_;
   Eigen::Vector3d bias_radps_ = Eigen::Vector3d::Zero();
-  uint64_t dropped_ = 0;
 };
 
 }  // namespace lmsckf::track
