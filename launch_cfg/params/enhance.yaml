@@ -1,10 +1,12 @@
 # Low-light stereo enhancer (lmsckf::enhance::EnhanceConfig), read by
 # lmsckf_enhance --config, the stereo_enhancer component and the `enhance`
-# section of pipeline.yaml. Every key is optional (these are the defaults);
-# unknown keys are errors. See docs/enhance.md for how the values were chosen.
+# section of pipeline.yaml. Every key is optional (these are the defaults, except
+# mode: EnhanceConfig's default is auto, the paper's filter while dark; the project
+# runs noise_aware, as pipeline.yaml does); unknown keys are errors. See
+# docs/enhance.md for how the values were chosen.
 
 # reference | fast (= combined) | combined | homomorphic | clahe | bypass | auto | noise_aware
-mode: auto
+mode: noise_aware
 
 # Homomorphic filter in the DCT domain (paper eqs. 2-6):
 # H(u,v) = (r_h - r_l) * (1 - exp(-c * D^2 / d0^2)) + r_l, D^2 = u^2 + v^2 in DCT index units
