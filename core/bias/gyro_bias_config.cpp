@@ -1,5 +1,8 @@
 #include "bias/gyro_bias_config.h"
 
+#include <initializer_list>
+#include <utility>
+
 namespace lmsckf::bias {
 
 std::string toString(FilterMode mode) {
@@ -21,10 +24,15 @@ GyroBiasConfig GyroBiasConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("gate_gyro_max_radps", c.gate_gyro_max_radps, 0.0, 50.0);
   n.readInRange("gate_jerk_max_mps3", c.gate_jerk_max_mps3, 0.0, 1e5);
   n.read("static_update", c.static_update);
-  n.readInRange("static_window_s", c.static_window_s, 0.02, 10.0);
-  n.readInRange("static_gyro_std_max_radps", c.static_gyro_std_max_radps, 0.0, 10.0);
-  n.readInRange("static_acc_std_max_mps2", c.static_acc_std_max_mps2, 0.0, 50.0);
-  n.readInRange("static_tilt_change_max_rad", c.static_tilt_change_max_rad, 0.0, 1.0);
+  for (const auto& [flat, key] : std::initializer_list<std::pair<const char*, const char*>>{
+           {"static_window_s", "window_s"},
+           {"static_gyro_std_max_radps", "max_gyro_std_radps"},
+           {"static_acc_std_max_mps2", "max_acc_std_mps2"},
+           {"static_tilt_change_max_rad", "max_tilt_change_rad"}})
+    if (n.has(flat))
+      n.fail(flat, std::string("moved to the stillness sub-map: stillness: {") + key +
+                       ": ...} (spreads are norms over the axes: per-axis limit times sqrt(3))");
+  c.stillness = StillnessConfig::fromYaml(n.child("stillness"), c.stillness);
   n.readInRange("static_rate_nsigma", c.static_rate_nsigma, 0.0, 100.0);
   n.readInRange("static_rate_tol_radps", c.static_rate_tol_radps, 0.0, 10.0);
   n.readInRange("static_min_bias_sigma_radps", c.static_min_bias_sigma_radps, 0.0, 1.0);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/config.h"
+#include "common/stillness.h"
 
 namespace lmsckf::bias {
 
@@ -18,6 +19,8 @@ enum class FilterMode {
   kErrorState,
 };
 
+/// Every parameter of the corrector (the `gyro_bias:` map of launch_cfg/params/gyro_bias.yaml); copied by the
+/// corrector. Rates in rad/s, accelerations in m/s^2, times in s.
 struct GyroBiasConfig {
   FilterMode mode = FilterMode::kErrorState;
   double gravity_mps2 = 9.81;
@@ -44,16 +47,14 @@ struct GyroBiasConfig {
   double gate_gyro_max_radps = 0.5;     ///< |w_lp - b| below this
   double gate_jerk_max_mps3 = 5.0;      ///< |d a_lp / dt| below this
 
-  // ---- static (zero-rate) detector ----------------------------------------
-  bool static_update = true;                ///< use gyro = bias when at rest
-  double static_window_s = 0.5;             ///< detector window
-  double static_gyro_std_max_radps = 0.12;  ///< per-axis gyro std over the window
-  double static_acc_std_max_mps2 = 1.5;     ///< per-axis accelerometer std
-  /// Angle between the mean accelerometer direction of the window's two
-  /// halves: the strongest test that the platform does not rotate while its
-  /// rotors vibrate (the MAV on the floor with motors running). The same bound
-  /// applies to the drift from the direction at the start of a rest phase.
-  double static_tilt_change_max_rad = 0.004;
+  // ---- zero-rate update at rest ---------------------------------------------
+  bool static_update = true;  ///< use gyro = bias when at rest
+  /// The rest detector (`stillness:` sub-map, common/stillness.h) on raw samples over 0.5 s: the spreads are
+  /// norms over the axes (per-axis limits 0.12 rad/s and 1.5 m/s^2 times sqrt(3): the same verdict for isotropic
+  /// noise), loose because rotor vibration passes them; the strongest test that the platform does not rotate while
+  /// its rotors vibrate is the tilt between the window's halves (mean accelerometer direction). The same tilt bound
+  /// applies to the drift from the direction at the start of a rest phase (RestDetector).
+  StillnessConfig stillness{0.5, 0.0, 2.6, 0.21, 0.0, 0.0, 0.004};
   /// The window's mean rate must agree with the current bias estimate:
   /// |mean_i - b_i| < static_rate_nsigma * sqrt(P_ii + std_i^2/N) + static_rate_tol_radps.
   /// This rejects a steady turn about gravity, which the two tests above
@@ -89,6 +90,7 @@ struct GyroBiasConfig {
   static GyroBiasConfig fromYaml(const ConfigNode& node);
 };
 
+/// "paper" or "error_state" (the YAML spelling of `mode`).
 std::string toString(FilterMode mode);
 
 }  // namespace lmsckf::bias

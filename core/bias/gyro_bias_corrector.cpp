@@ -48,7 +48,7 @@ GyroBiasCorrector::GyroBiasCorrector(const GyroBiasConfig& config, const ImuCali
     : cfg_(config),
       sigma_bw_density_(imu.gyro_random_walk * config.bias_walk_scale),
       nominal_dt_s_(1.0 / (imu.rate_hz > 0 ? imu.rate_hz : 200.0)),
-      window_(samplesFor(config.static_window_s, imu.rate_hz > 0 ? imu.rate_hz : 200.0),
+      window_(samplesFor(config.stillness.window_s, imu.rate_hz > 0 ? imu.rate_hz : 200.0),
               samplesFor(config.lowpass_window_s, imu.rate_hz > 0 ? imu.rate_hz : 200.0), nominal_dt_s_),
       rest_(config),
       filter_(AttitudeBiasFilter::create(config, imu.gyro_noise_density * config.gyro_noise_scale, sigma_bw_density_)) {
@@ -149,25 +149,24 @@ void GyroBiasCorrector::step(const ImuSample& s, double dt) {
   // Rate held over [t_{k-1}, t_k]: the mean of both readings (midpoint).
   if (dt > 0.0) filter_->propagate(0.5 * (last_gyro_radps_ + s.gyro_radps), dt);
   window_.push(s);
-  const MotionStats& st = window_.stats();
-  zeroRateStep(s, st);
-  gravityStep(s, st);
+  const StillnessReport rest = detectStillness(window_.samples(), s.t_ns, cfg_.stillness, cfg_.gravity_mps2);
+  zeroRateStep(s, rest);
+  gravityStep(s, window_.stats(), rest);
   filter_->afterStep();
   finishSample(s);
 }
 
-void GyroBiasCorrector::zeroRateStep(const ImuSample& s, const MotionStats& st) {
-  const bool candidate = cfg_.static_update && rest_.windowStill(st) &&
-                         st.tilt_change_rad < cfg_.static_tilt_change_max_rad && rateAgreesWithBias(st);
-  if (!rest_.update(candidate, st)) return;
+void GyroBiasCorrector::zeroRateStep(const ImuSample& s, const StillnessReport& rest) {
+  const bool candidate = cfg_.static_update && rest.still && rateAgreesWithBias(rest);
+  if (!rest_.update(candidate, rest)) return;
   // Rest is detected (and counted) always; its information is capped.
   if (biasCovariance().diagonal().cwiseMax(0.0).cwiseSqrt().maxCoeff() >= cfg_.static_min_bias_sigma_radps)
-    filter_->zeroRateUpdate(s.gyro_radps, st.gyro_std_radps.cwiseMax(cfg_.static_sigma_min_radps));
+    filter_->zeroRateUpdate(s.gyro_radps, rest.gyro_axis_std_radps.cwiseMax(cfg_.static_sigma_min_radps));
   ++counters_.static_updates;
   last_static_ = true;
 }
 
-void GyroBiasCorrector::gravityStep(const ImuSample& s, const MotionStats& st) {
+void GyroBiasCorrector::gravityStep(const ImuSample& s, const MotionStats& st, const StillnessReport& rest) {
   // Gravity gate on the short moving averages (per-sample values are
   // dominated by rotor vibration, ~1 m/s^2 std on EuRoC).
   const double norm_err = std::abs(st.acc_lp_mps2.norm() - cfg_.gravity_mps2);
@@ -184,19 +183,19 @@ void GyroBiasCorrector::gravityStep(const ImuSample& s, const MotionStats& st) {
     // corrupted by accelerometer bias/scale and vertical acceleration).
     const Eigen::Vector3d z =
         cfg_.normalize_accel ? Eigen::Vector3d(cfg_.gravity_mps2 * s.acc_mps2.normalized()) : s.acc_mps2;
-    filter_->gravityUpdate(z, std::max(cfg_.acc_sigma_min_mps2, st.acc_std_mps2.mean()));
+    filter_->gravityUpdate(z, std::max(cfg_.acc_sigma_min_mps2, rest.acc_axis_std_mps2.mean()));
     ++counters_.gravity_updates;
     last_gravity_ = true;
   }
 }
 
-bool GyroBiasCorrector::rateAgreesWithBias(const MotionStats& st) const {
+bool GyroBiasCorrector::rateAgreesWithBias(const StillnessReport& rest) const {
   const Eigen::Vector3d var_b = biasCovariance().diagonal().cwiseMax(0.0);
   const Eigen::Vector3d& b = filter_->bias();
-  const double n = static_cast<double>(std::max<std::size_t>(1, window_.staticSize()));
+  const double n = static_cast<double>(std::max(1, rest.samples));
   for (int i = 0; i < 3; ++i) {
-    const double sd = std::sqrt(var_b(i) + st.gyro_std_radps(i) * st.gyro_std_radps(i) / n);
-    if (std::abs(st.gyro_mean_radps(i) - b(i)) >= cfg_.static_rate_nsigma * sd + cfg_.static_rate_tol_radps)
+    const double sd = std::sqrt(var_b(i) + rest.gyro_axis_std_radps(i) * rest.gyro_axis_std_radps(i) / n);
+    if (std::abs(rest.mean_gyro_radps(i) - b(i)) >= cfg_.static_rate_nsigma * sd + cfg_.static_rate_tol_radps)
       return false;
   }
   return true;

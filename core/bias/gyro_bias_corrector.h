@@ -42,6 +42,7 @@ enum class SampleResult {
   kDroppedOutOfOrder,  ///< t_ns <= last accepted t_ns
   kDroppedNonFinite,   ///< NaN/Inf in the sample
 };
+/// A short lower-case name for logs and status messages.
 std::string toString(SampleResult r);
 
 /// Per-axis (IMU frame) convergence.
@@ -50,6 +51,7 @@ enum class AxisStatus {
   kConverged,     ///< std below converged_sigma_radps
   kUnobservable,  ///< mostly along gravity and not at rest: accelerometer blind to it
 };
+/// A short lower-case name for logs and status messages.
 std::string toString(AxisStatus s);
 
 /// Counters over the corrector's lifetime.
@@ -119,9 +121,9 @@ class GyroBiasCorrector {
   void restartAfterGap(const ImuSample& s, double gap_s);
   /// One accepted sample: propagation, zero-rate detection and update, gated gravity update.
   void step(const ImuSample& s, double dt_s);
-  void zeroRateStep(const ImuSample& s, const MotionStats& st);
-  void gravityStep(const ImuSample& s, const MotionStats& st);
-  bool rateAgreesWithBias(const MotionStats& st) const;
+  void zeroRateStep(const ImuSample& s, const StillnessReport& rest);
+  void gravityStep(const ImuSample& s, const MotionStats& st, const StillnessReport& rest);
+  bool rateAgreesWithBias(const StillnessReport& rest) const;
   void finishSample(const ImuSample& s);
 
   GyroBiasConfig cfg_;

@@ -1,18 +1,17 @@
 #include "bias/rest_detector.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace lmsckf::bias {
 
-bool RestDetector::windowStill(const MotionStats& st) const {
-  return st.full && (st.gyro_std_radps.array() < cfg_.static_gyro_std_max_radps).all() &&
-         (st.acc_std_mps2.array() < cfg_.static_acc_std_max_mps2).all();
-}
-
-bool RestDetector::update(bool candidate, const MotionStats& st) {
+bool RestDetector::update(bool candidate, const StillnessReport& st) {
+  const StillnessConfig& sc = cfg_.stillness;
   if (blocked_) {
     // Re-arm only on clear motion (the window tests flicker near their limits).
-    if (!windowStill(st) || st.tilt_change_rad >= 2.0 * cfg_.static_tilt_change_max_rad) blocked_ = false;
+    const bool scatter = (sc.max_gyro_std_radps > 0 && st.gyro_std_radps > sc.max_gyro_std_radps) ||
+                         (sc.max_acc_std_mps2 > 0 && st.acc_std_mps2 > sc.max_acc_std_mps2);
+    if (!st.enough_data || scatter || st.tilt_change_rad >= 2.0 * sc.max_tilt_change_rad) blocked_ = false;
     return false;
   }
   if (!candidate) {
@@ -21,12 +20,12 @@ bool RestDetector::update(bool candidate, const MotionStats& st) {
   }
   if (!in_rest_) {
     in_rest_ = true;
-    anchor_acc_mps2_ = st.acc_mean_mps2;
+    anchor_acc_mps2_ = st.mean_acc_mps2;
     return true;
   }
   const double drift =
-      std::atan2(anchor_acc_mps2_.cross(st.acc_mean_mps2).norm(), anchor_acc_mps2_.dot(st.acc_mean_mps2));
-  if (drift >= cfg_.static_tilt_change_max_rad) {
+      std::atan2(anchor_acc_mps2_.cross(st.mean_acc_mps2).norm(), anchor_acc_mps2_.dot(st.mean_acc_mps2));
+  if (sc.max_tilt_change_rad > 0 && drift >= sc.max_tilt_change_rad) {
     in_rest_ = false;
     blocked_ = true;
     return false;

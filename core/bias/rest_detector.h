@@ -1,25 +1,24 @@
 #pragma once
-// The corrector's zero-rate (at rest) detector on the MotionWindow's statistics: the platform is at rest when the
-// gyro and the accelerometer scatter little across the window and the gravity direction did not move between the
-// window's halves (robust to rotor vibration, which is zero-mean), and - within one rest phase - did not drift from
-// its direction when the phase began (a slow steady rotation passes the window tests; its tilt keeps growing
-// against that anchor). After such a drift no rest is reported until clear motion has been seen.
+// The corrector's rest phases on top of the one stillness detector (common/stillness.h): a window counts as at rest
+// when the detector says still (little scatter, gravity direction unchanged between the window's halves: robust to
+// rotor vibration, which is zero-mean) and - within one rest phase - the gravity direction did not drift from its
+// direction when the phase began (a slow steady rotation passes the window tests; its tilt keeps growing against
+// that anchor). After such a drift no rest is reported until clear motion has been seen.
 #include <Eigen/Core>
 
 #include "bias/gyro_bias_config.h"
-#include "bias/motion_window.h"
+#include "common/stillness.h"
 
 namespace lmsckf::bias {
 
+/// Rest-phase state of the corrector (copies its config). Not thread-safe; one call of update() per sample.
 class RestDetector {
  public:
   explicit RestDetector(const GyroBiasConfig& cfg) : cfg_(cfg) {}
 
-  /// Window tests only (static_window_s full, per-axis gyro / accelerometer std below their maxima).
-  bool windowStill(const MotionStats& st) const;
-  /// One sample: `candidate` = the caller's verdict from the window tests (windowStill, tilt change, the rate
-  /// agreeing with the bias). Returns whether the sample counts as at rest after the rest-phase anchor test.
-  bool update(bool candidate, const MotionStats& st);
+  /// One sample: `candidate` = the caller's verdict on the window (the detector's `still` and the rate agreeing
+  /// with the bias). Returns whether the sample counts as at rest after the rest-phase anchor test.
+  bool update(bool candidate, const StillnessReport& window);
   /// Forgets the rest phase (after an IMU gap).
   void reset() { in_rest_ = blocked_ = false; }
 

@@ -56,7 +56,7 @@ void Estimator::addImu(const ImuSample& s) {
   last_imu_t_ns_ = s.t_ns;
   ++status_.imu_samples;
   history_imu_.add(s);
-  history_imu_.dropBefore(s.t_ns - toNanoseconds(config_.still_window_s + 0.2));
+  history_imu_.dropBefore(s.t_ns - toNanoseconds(config_.stillness.window_s + 0.2));
   if (!initialized_) return;
   pending_imu_.add(s);
   integrateNominal(rate_state_, rate_prev_, s, g_G_);
@@ -133,7 +133,7 @@ void Estimator::tryInitialize(int64_t t_ns) {
     status_.message = "waiting for IMU data up to the frame";
     return;
   }
-  const StillnessReport rep = detectStill(history_imu_, t_ns, config_);
+  const StillnessReport rep = detectStillness(history_imu_, t_ns, config_.stillness, config_.gravity_mps2);
   if (!rep.still) {
     status_.message = "not initialized, waiting for a still window: " + rep.reason;
     return;
@@ -176,7 +176,7 @@ void Estimator::onlineReset(const std::string& reason) {
   // Online reset: keep the pose (continuity of the trajectory and of the world
   // frame), drop the window and the correlations, re-open the covariance.
   ImuState r = s;
-  const StillnessReport still = detectStill(history_imu_, s.t_ns, config_);
+  const StillnessReport still = detectStillness(history_imu_, s.t_ns, config_.stillness, config_.gravity_mps2);
   if (still.still || r.v_G_I.norm() > config_.max_velocity_mps) r.v_G_I.setZero();
   if (r.b_g.norm() > 0.1) r.b_g = (bias_ && bias_->valid) ? bias_->bias_radps : Eigen::Vector3d::Zero();
   if (r.b_a.norm() > 1.0) r.b_a.setZero();

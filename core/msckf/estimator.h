@@ -98,7 +98,7 @@ class Estimator {
   FilterState x_;
   bool initialized_ = false;
   ImuBuffer pending_imu_;  ///< samples newer than the filter time
-  ImuBuffer history_imu_;  ///< the last still_window_s (still detector, resets)
+  ImuBuffer history_imu_;  ///< the last stillness.window_s (still detector, resets)
   ImuSample prev_imu_;     ///< measurement at the filter time
   ImuState rate_state_;    ///< IMU-rate propagated copy
   ImuSample rate_prev_;

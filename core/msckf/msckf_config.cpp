@@ -56,12 +56,11 @@ MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("extrinsic_rotation_sigma_rad", c.extrinsic_rotation_sigma_rad, 0.0, 1.0);
   n.readInRange("extrinsic_translation_sigma_m", c.extrinsic_translation_sigma_m, 0.0, 1.0);
 
-  n.readInRange("still_window_s", c.still_window_s, 0.1, 10.0);
-  n.readInRange("still_block_s", c.still_block_s, 0.0, 1.0);
-  n.readInRange("still_max_acc_std_mps2", c.still_max_acc_std_mps2, 1e-4, 10.0);
-  n.readInRange("still_max_gyro_std_radps", c.still_max_gyro_std_radps, 1e-5, 1.0);
-  n.readInRange("still_max_gyro_mean_radps", c.still_max_gyro_mean_radps, 1e-4, 2.0);
-  n.readInRange("still_max_gravity_error_mps2", c.still_max_gravity_error_mps2, 1e-3, 5.0);
+  for (const char* k : {"window_s", "block_s", "max_acc_std_mps2", "max_gyro_std_radps", "max_gyro_mean_radps",
+                        "max_gravity_error_mps2"})
+    if (n.has(std::string("still_") + k))
+      n.fail(std::string("still_") + k, std::string("moved to the stillness sub-map: stillness: {") + k + ": ...}");
+  c.stillness = StillnessConfig::fromYaml(n.child("stillness"), c.stillness);
   n.readInRange("init_sigma_roll_pitch_rad", c.init_sigma_roll_pitch_rad, 1e-6, 1.0);
   n.readInRange("init_sigma_yaw_rad", c.init_sigma_yaw_rad, 1e-6, 3.2);
   n.readInRange("init_sigma_position_m", c.init_sigma_position_m, 1e-6, 100.0);

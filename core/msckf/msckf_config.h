@@ -4,6 +4,7 @@
 #include <string>
 
 #include "common/config.h"
+#include "common/stillness.h"
 
 namespace lmsckf::msckf {
 
@@ -57,12 +58,9 @@ struct MsckfConfig {
   double extrinsic_translation_sigma_m = 0.01;
 
   // --- Static initialization ---------------------------------------------
-  double still_window_s = 1.0;                ///< IMU span the still detector looks at
-  double still_block_s = 0.1;                 ///< spreads are of block means this long (vibration averages out)
-  double still_max_acc_std_mps2 = 0.15;       ///< spread of the accelerometer block means (norm over axes)
-  double still_max_gyro_std_radps = 0.03;     ///< spread of the gyro block means (norm over axes)
-  double still_max_gyro_mean_radps = 0.2;     ///< larger mean rate = rotating, not bias
-  double still_max_gravity_error_mps2 = 0.5;  ///< | |mean acc| - g |
+  /// Still detector of the static initialization and resets (`stillness:` sub-map; block means of 0.1 s
+  /// because rotor vibration averages out within a block, real motion does not).
+  StillnessConfig stillness;
   double init_sigma_roll_pitch_rad = 0.01;
   double init_sigma_yaw_rad = 1e-3;  ///< yaw defines the world frame: nearly exact by construction
   double init_sigma_position_m = 1e-3;

@@ -35,12 +35,14 @@ extrinsic_rotation_sigma_rad: 0.0175
 extrinsic_translation_sigma_m: 0.01
 
 # Static initialization from a detected still window
-still_window_s: 1.0
-still_block_s: 0.1
-still_max_acc_std_mps2: 0.15
-still_max_gyro_std_radps: 0.03
-still_max_gyro_mean_radps: 0.2
-still_max_gravity_error_mps2: 0.5
+stillness:                      # the one stillness detector (common/stillness.h)
+  window_s: 1.0
+  block_s: 0.1                  # spreads of 0.1 s block means: rotor vibration averages out
+  max_acc_std_mps2: 0.15
+  max_gyro_std_radps: 0.03
+  max_gyro_mean_radps: 0.2
+  max_gravity_error_mps2: 0.5
+  max_tilt_change_rad: 0.0      # off
 init_sigma_roll_pitch_rad: 0.01
 init_sigma_yaw_rad: 0.001
 init_sigma_position_m: 0.001

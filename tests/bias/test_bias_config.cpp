@@ -14,6 +14,8 @@ TEST(GyroBiasConfig, ReadsKeysAndRejectsUnknownOrOutOfRange) {
   EXPECT_DOUBLE_EQ(c.gate_acc_norm_tol_mps2, 0.5);
   EXPECT_THROW(GyroBiasConfig::fromYaml(ConfigNode::parse("gate_acc_norm_tol: 0.5\n")), ConfigError);
   EXPECT_THROW(GyroBiasConfig::fromYaml(ConfigNode::parse("mode: magic\n")), ConfigError);
+  EXPECT_THROW(GyroBiasConfig::fromYaml(ConfigNode::parse("static_window_s: 0.5\n")), ConfigError);
+  EXPECT_DOUBLE_EQ(GyroBiasConfig::fromYaml(ConfigNode::parse("stillness: {window_s: 0.7}\n")).stillness.window_s, 0.7);
   EXPECT_THROW(GyroBiasConfig::fromYaml(ConfigNode::parse("max_gap_s: -1\n")), ConfigError);
   EXPECT_THROW(GyroBiasConfig::fromYaml(ConfigNode::parse("acc_sigma_min_mps2: .nan\n")), ConfigError);
 }
@@ -27,6 +29,10 @@ TEST(GyroBiasConfig, ShippedParameterFileLoadsAndMatchesTheDefaults) {
   const GyroBiasConfig d;
   EXPECT_EQ(c.mode, d.mode);
   EXPECT_DOUBLE_EQ(c.gate_acc_norm_tol_mps2, d.gate_acc_norm_tol_mps2);
-  EXPECT_DOUBLE_EQ(c.static_tilt_change_max_rad, d.static_tilt_change_max_rad);
+  EXPECT_DOUBLE_EQ(c.stillness.max_tilt_change_rad, d.stillness.max_tilt_change_rad);
+  EXPECT_DOUBLE_EQ(c.stillness.window_s, d.stillness.window_s);
+  EXPECT_DOUBLE_EQ(c.stillness.max_gyro_std_radps, d.stillness.max_gyro_std_radps);
+  EXPECT_DOUBLE_EQ(c.stillness.max_acc_std_mps2, d.stillness.max_acc_std_mps2);
+  EXPECT_DOUBLE_EQ(c.stillness.block_s, d.stillness.block_s);
   EXPECT_DOUBLE_EQ(c.gyro_noise_scale, d.gyro_noise_scale);
 }

@@ -3,7 +3,7 @@ lmsckf_gtest(NAME test_dataset
     test_dataset_info_tool.cpp
   DEPS lmsckf_dataset opencv_calib3d)
 lmsckf_gtest(NAME test_common
-  SOURCES test_jpl_quaternion.cpp test_config.cpp test_statistics.cpp
+  SOURCES test_jpl_quaternion.cpp test_config.cpp test_statistics.cpp test_stillness.cpp
   DEPS lmsckf_common)
 if(TARGET lmsckf_dataset_info)
   add_dependencies(test_dataset lmsckf_dataset_info)

@@ -66,14 +66,17 @@ TEST(MsckfInitialization, DetectsStillWindowAndNotMotion) {
   ImuBuffer buf;
   for (const ImuSample& s : sim.imu) buf.add(s);
   const MsckfConfig cfg;
-  const StillnessReport still = detectStill(buf, sim.imu.front().t_ns + toNanoseconds(1.4), cfg);
+  const StillnessReport still =
+      detectStillness(buf, sim.imu.front().t_ns + toNanoseconds(1.4), cfg.stillness, cfg.gravity_mps2);
   EXPECT_TRUE(still.enough_data);
   EXPECT_TRUE(still.still) << still.reason;
   EXPECT_LT(still.acc_std_mps2, 0.06);
-  const StillnessReport moving = detectStill(buf, sim.imu.front().t_ns + toNanoseconds(3.5), cfg);
+  const StillnessReport moving =
+      detectStillness(buf, sim.imu.front().t_ns + toNanoseconds(3.5), cfg.stillness, cfg.gravity_mps2);
   EXPECT_FALSE(moving.still);
   EXPECT_NE(moving.reason.find("moving"), std::string::npos) << moving.reason;
-  const StillnessReport early = detectStill(buf, sim.imu.front().t_ns + toNanoseconds(0.5), cfg);
+  const StillnessReport early =
+      detectStillness(buf, sim.imu.front().t_ns + toNanoseconds(0.5), cfg.stillness, cfg.gravity_mps2);
   EXPECT_FALSE(early.enough_data);
   // Gravity alignment: the initial orientation reproduces roll and pitch.
   const JplQuaternion q = gravityAlignedOrientation(still.mean_acc_mps2);
@@ -173,6 +176,15 @@ TEST(MsckfInitialization, ConfigFromYaml) {
   EXPECT_THROW(MsckfConfig::fromYaml(ConfigNode::parse("max_clones: 1\n")), ConfigError);
   const MsckfConfig f = MsckfConfig::fromYamlFile(std::string(LMSCKF_SOURCE_DIR) + "/launch_cfg/params/msckf.yaml");
   EXPECT_EQ(f.max_clones, MsckfConfig().max_clones);
+  EXPECT_DOUBLE_EQ(f.stillness.max_acc_std_mps2, MsckfConfig().stillness.max_acc_std_mps2);
+  EXPECT_DOUBLE_EQ(f.stillness.block_s, MsckfConfig().stillness.block_s);
+  // The still detector's keys moved into its sub-map; the old flat ones say where.
+  try {
+    MsckfConfig::fromYaml(ConfigNode::parse("still_window_s: 1.0\n"));
+    FAIL() << "a flat still_ key must be an error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("stillness: {window_s"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
