@@ -77,7 +77,9 @@ void Estimator::addGyroBias(const GyroBiasEstimate& e) {
 }
 
 bool Estimator::propagateTo(int64_t t_ns) {
-  const int64_t last = pending_imu_.empty() ? prev_imu_.t_ns : pending_imu_.back().t_ns;
+  // The last *received* sample: prev_imu_ may be a sample extrapolated to the previous frame, and
+  // measuring from it would let a chain of frames 50 ms apart extrapolate through an IMU gap.
+  const int64_t last = have_imu_ ? last_imu_t_ns_ : prev_imu_.t_ns;
   if (last < t_ns - toNanoseconds(config_.max_imu_extrapolation_s))
     return rejectInput("features: IMU lags the frame at t_ns=" + std::to_string(t_ns) + " by " +
                        std::to_string(toSeconds(t_ns - last)) + " s");
