@@ -47,6 +47,29 @@ Pose demo(double t) {
   return p;
 }
 
+Pose stopgo(double t) {
+  // Still until 2 s, then hops between four waypoints: 2.5 s of motion (C2 ramps: zero velocity and
+  // acceleration at both ends), 1.5 s still, repeated. Every stop is long enough for a static
+  // (re-)initialization (still window 1 s): the fault suite restarts the backend on it.
+  struct Waypoint {
+    double x, y, z, yaw;
+  };
+  static const Waypoint w[4] = {
+      {0.0, 0.0, 0.3, 0.0}, {0.5, 0.3, 0.8, 0.35}, {0.9, -0.2, 0.7, -0.2}, {0.3, -0.4, 0.9, 0.3}};
+  const double move_s = 2.5, still_s = 1.5, cycle_s = move_s + still_s;
+  const double tm = std::max(0.0, t - 2.0);
+  const int hop = static_cast<int>(std::floor(tm / cycle_s));
+  const double s = smoothstep((tm - hop * cycle_s) / move_s);
+  const Waypoint& a = w[hop % 4];
+  const Waypoint& b = w[(hop + 1) % 4];
+  Pose p;
+  p.p = Eigen::Vector3d(a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.z + s * (b.z - a.z));
+  p.yaw = a.yaw + s * (b.yaw - a.yaw);
+  p.pitch = -0.05 * std::sin(kPi * s);
+  p.roll = 0.04 * std::sin(kPi * s);
+  return p;
+}
+
 Pose circle(double t) {
   const double ph = 2.0 * kPi * t / 12.0;
   Pose p;
@@ -70,7 +93,7 @@ Pose figure8(double t) {
 }  // namespace
 
 std::vector<std::string> builtinTrajectoryNames() {
-  return {"demo", "circle", "figure8"};
+  return {"demo", "circle", "figure8", "stopgo"};
 }
 
 std::vector<GroundTruthSample> builtinTrajectory(const std::string& name, double duration_s, int64_t t0_ns) {
@@ -78,7 +101,8 @@ std::vector<GroundTruthSample> builtinTrajectory(const std::string& name, double
   if (name == "demo") fn = demo;
   if (name == "circle") fn = circle;
   if (name == "figure8") fn = figure8;
-  if (!fn) throw InputError("--builtin", "unknown trajectory '" + name + "' (use demo, circle or figure8)");
+  if (name == "stopgo") fn = stopgo;
+  if (!fn) throw InputError("--builtin", "unknown trajectory '" + name + "' (use demo, circle, figure8 or stopgo)");
   if (!(duration_s > 0.0)) throw InputError("--builtin", "duration must be positive");
   const int64_t step_ns = 5'000'000;  // 200 Hz
   const int64_t n = static_cast<int64_t>(std::ceil(duration_s * 200.0)) + 1;

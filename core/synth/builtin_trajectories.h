@@ -17,7 +17,9 @@ std::vector<std::string> builtinTrajectoryNames();
 /// Poses of `name` from t = 0 to `duration_s` at 200 Hz, stamps from `t0_ns`:
 ///  - "demo":    still for 2 s (IMU initialization), then a gentle take-off and a slow wander;
 ///  - "circle":  1.5 m radius circle at 1.2 m height, 12 s period, with head motion;
-///  - "figure8": a 4 m x 2 m figure eight with yaw sweeps, 14 s period.
+///  - "figure8": a 4 m x 2 m figure eight with yaw sweeps, 14 s period;
+///  - "stopgo":  still for 2 s, then hops between four waypoints (2.5 s moving, 1.5 s still) so that
+///               a backend can initialize statically again after a restart (tests/faults).
 /// Throws InputError for an unknown name.
 std::vector<GroundTruthSample> builtinTrajectory(const std::string& name, double duration_s, int64_t t0_ns);
 

@@ -20,7 +20,7 @@ namespace {
 const char* kUsage =
     "usage: lmsckf_synth (--traj FILE | --builtin NAME) --out DIR [options]\n"
     "  --traj FILE        TUM trajectory (t[s] tx ty tz qx qy qz qw, body in world, z up) or EuRoC GT csv\n"
-    "  --builtin NAME     demo | circle | figure8 (default demo when no --traj)\n"
+    "  --builtin NAME     demo | circle | figure8 | stopgo (default demo when no --traj)\n"
     "  --out DIR          output folder (gets DIR/mav0/...); must be empty unless --force\n"
     "  --difficulty D     none | easy | medium | difficult | dark (default medium)\n"
     "  --staircase LIST   light sweep instead of episodes: levels, e.g. 1,0.5,0.3,0.2,0.1,0.06,0.03\n"
