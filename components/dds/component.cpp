@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -86,6 +87,11 @@ void requestShutdown() {
   kill(getpid(), SIGUSR1);
 }
 
+int processRestarts() {
+  const char* r = std::getenv("LMSCKF_RESTARTS");
+  return r ? std::max(0, std::atoi(r)) : 0;
+}
+
 void RateMeter::tick() {
   ++total_;
   std::lock_guard<std::mutex> lock(m_);
@@ -108,6 +114,8 @@ StatusReporter::StatusReporter(Participant& participant, const ComponentOptions&
     : name_(options.name),
       period_s_(options.status_period_s),
       writer_(participant, options.topic(topic::kStatus), StreamQos::estimate(1)) {
+  details_["pid"] = std::to_string(getpid());
+  details_["restarts"] = std::to_string(processRestarts());
   thread_ = std::thread([this] { loop(); });
 }
 

@@ -50,6 +50,11 @@ void blockShutdownSignals();
 int waitForShutdown();
 void requestShutdown();
 
+/// How often lmsckf_launch has restarted this process (LMSCKF_RESTARTS in the
+/// environment; 0 when absent, i.e. a first start or a process not started by
+/// the launcher).
+int processRestarts();
+
 /// Rate over a sliding window of the last `window_s` seconds.
 class RateMeter {
  public:
@@ -64,7 +69,9 @@ class RateMeter {
 };
 
 /// Publishes lmsckf_msgs/ComponentStatus on /lmsckf/status every period and
-/// on every state change; a last message with alive=false at stop().
+/// on every state change; a last message with alive=false at stop(). Every
+/// status carries the details `pid` (so that a supervisor or a fault test can
+/// tell a restarted process from the old one) and `restarts` (processRestarts()).
 class StatusReporter {
  public:
   StatusReporter(Participant& participant, const ComponentOptions& options);

@@ -3,6 +3,9 @@
 // (SIGINT, then SIGKILL after a grace period) on Ctrl-C, when a component
 // dies, or when an `ends_graph` component (the replay) finishes; a component
 // with `restart: on-failure|always` is restarted instead (up to max_restarts).
+// Every child gets LMSCKF_RESTARTS=<n> in its environment: how often the
+// launcher has restarted it (0 at the first start), so that a component can
+// announce that it came back (msckf_backend: a new world frame).
 // --drain-s S: when the `ends_graph` component finishes, give the others S
 // seconds to process what is still in flight (the last frames) before they
 // are stopped (default 0: stop at once).
@@ -72,7 +75,13 @@ void start(Proc& p, const GraphSpec& g, const std::string& bin_dir) {
   std::vector<std::string> copy = cmd;
   for (auto& a : copy) argv.push_back(a.data());
   argv.push_back(nullptr);
-  const int rc = posix_spawn(&p.pid, argv[0], &fa, &attr, argv.data(), environ);
+  std::string restarts = "LMSCKF_RESTARTS=" + std::to_string(p.restarts);
+  std::vector<char*> envp;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "LMSCKF_RESTARTS=", 16) != 0) envp.push_back(*e);
+  envp.push_back(restarts.data());
+  envp.push_back(nullptr);
+  const int rc = posix_spawn(&p.pid, argv[0], &fa, &attr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
   close(fds[1]);
