@@ -21,6 +21,7 @@ components:
     exe: lmsckf_msckf_backend
     params: params/pipeline.yaml
     args: [--calib, "${dataset}", --no-bias]
+    restart: on-failure
   - name: odom_listener
     exe: lmsckf_odom_listener
     args: [--tum, "${tum}"]

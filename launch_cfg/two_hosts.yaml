@@ -60,6 +60,7 @@ components:
     exe: lmsckf_msckf_backend
     params: params/pipeline.yaml
     args: [--calib, "${calib}", --max-wait-ms, "${max_wait_ms}"]
+    restart: on-failure
   - name: odom_listener
     host: estimator
     exe: lmsckf_odom_listener

@@ -7,8 +7,18 @@
 //        transient-local so late planners get the latest pose),
 //        /lmsckf/odometry_imu (IMU rate, with --imu-rate),
 //        /lmsckf/frame_ack (one per processed frame: lossless replay pacing)
+// Restartable: lmsckf_launch restarts it on failure (launch_cfg/*.yaml). A
+// restarted process initializes from scratch through the Estimator's normal
+// path, in a new world frame, which it announces: status state
+// "reinitializing" until then, details `restarts` and `world_frames`, and the
+// first poses flagged in their covariance (dds/world_frame.h).
+// IMU gaps (a sensor stall, a vanished driver): a gap longer than
+// --imu-gap-reset-s (0.5) resets the filter online (pose and world frame kept,
+// window dropped, covariance re-opened: it continues); one longer than
+// --imu-gap-reinit-s (2.0) starts a new Estimator (a new world frame, as after
+// a restart). Counted in the status (imu_gap_resets, imu_gap_reinits).
 // Extra flags: --calib DIR, --max-wait-ms N, --no-bias, --imu-rate,
-//              --wait-next-imu (see feature_tracker).
+//              --wait-next-imu (see feature_tracker), --imu-gap-reset-s S, --imu-gap-reinit-s S.
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
@@ -20,6 +30,7 @@
 #include "dds/imu_bias_readers.h"
 #include "dds/input_status.h"
 #include "dds/wait_for_event.h"
+#include "dds/world_frame.h"
 #include "msckf/estimator.h"
 #include "pipeline/input_guard.h"
 #include "pipeline/ordered_inputs.h"
@@ -36,6 +47,10 @@ int run(int argc, char** argv) {
   const bool no_bias = ldds::takeFlag(opt.extra, "--no-bias");
   const bool wait_next_imu = ldds::takeFlag(opt.extra, "--wait-next-imu");
   const bool imu_rate = ldds::takeFlag(opt.extra, "--imu-rate");
+  const double gap_reset_s = std::stod(ldds::takeOption(opt.extra, "--imu-gap-reset-s", "0.5"));
+  const double gap_reinit_s = std::stod(ldds::takeOption(opt.extra, "--imu-gap-reinit-s", "2.0"));
+  if (!(gap_reset_s > 0.0) || !(gap_reinit_s >= gap_reset_s))
+    throw lmsckf::InputError("--imu-gap-reset-s/--imu-gap-reinit-s", "need 0 < reset <= reinit");
   ldds::rejectUnknown(opt.extra);
   // The combined parameter file of lmsckf_run (launch_cfg/params/pipeline.yaml):
   // this component reads and validates its own section only.
@@ -45,8 +60,10 @@ int run(int argc, char** argv) {
   lmsckf::pipeline::PipelineConfig::readSwitches(root, switches);
   const bool pipeline_bias = switches.bias_correction;
   const bool use_bias = pipeline_bias && !no_bias;
-  lmsckf::msckf::Estimator estimator(ldds::calibrationFrom(calib_dir),
-                                     lmsckf::msckf::MsckfConfig::fromYaml(root.child("msckf")));
+  const lmsckf::StereoCalibration calibration = ldds::calibrationFrom(calib_dir);
+  const lmsckf::msckf::MsckfConfig msckf_config = lmsckf::msckf::MsckfConfig::fromYaml(root.child("msckf"));
+  // Replaced by a new one (the normal initialization path) after a long IMU gap.
+  auto estimator_ptr = std::make_unique<lmsckf::msckf::Estimator>(calibration, msckf_config);
 
   ldds::Participant participant(opt.dds);
   ldds::StatusReporter status(participant, opt);
@@ -91,23 +108,56 @@ int run(int argc, char** argv) {
   std::cerr << "msckf_backend: " << feat_topic << " + " << imu_bias.describe() << " -> " << out_odom.topicName()
             << " (domain " << opt.dds.domain_id << ")\n";
 
+  const int restarts = ldds::processRestarts();
+  if (restarts > 0)
+    std::cerr << "msckf_backend: restarted (" << restarts
+              << "): initializing again, odometry continues in a new world frame\n";
+  ldds::WorldFrameAnnouncer world(restarts > 0);
+  status.setDetail("world_frames", "0");
+  status.setDetail("new_world_frame_poses", "0");
+  if (restarts > 0) status.setDetail("message", "restarted: initializing again (a new world frame)");
+
   std::thread worker([&] {
-    uint64_t forced = 0, odometry = 0;
-    int last_divergences = 0;
+    uint64_t forced = 0, odometry = 0, gap_resets = 0, gap_reinits = 0;
+    int64_t last_imu_t_ns = 0;
+    int last_divergences = 0, divergences_before = 0, resets_before = 0;  // *_before: of replaced estimators
     bool last_initialized = false;
     for (;;) {
       Inputs::Event ev;
       if (!ldds::waitForEvent(inputs, m, cv, stop, ev)) return;
       if (ev.kind == Inputs::Event::Kind::kImu) {
+        const double gap_s = last_imu_t_ns ? lmsckf::toSeconds(ev.imu.t_ns - last_imu_t_ns) : 0.0;
+        last_imu_t_ns = ev.imu.t_ns;
+        if (gap_s > gap_reinit_s) {
+          // Blind for too long to extrapolate: initialize again, in a new world frame.
+          ++gap_reinits;
+          divergences_before += estimator_ptr->status().divergences;
+          resets_before += estimator_ptr->status().resets;
+          estimator_ptr = std::make_unique<lmsckf::msckf::Estimator>(calibration, msckf_config);
+          world.update(false);
+          std::cerr << "msckf_backend: IMU gap of " << gap_s << " s at t_ns=" << ev.imu.t_ns
+                    << ": initializing again (a new world frame)\n";
+        } else if (gap_s > gap_reset_s && estimator_ptr->status().initialized) {
+          // The pose survives the gap; velocity and the window of clones do not.
+          ++gap_resets;
+          estimator_ptr->forceReset("IMU gap of " + std::to_string(gap_s) + " s");
+          std::cerr << "msckf_backend: IMU gap of " << gap_s << " s at t_ns=" << ev.imu.t_ns
+                    << ": online reset (pose kept)\n";
+        }
+        lmsckf::msckf::Estimator& estimator = *estimator_ptr;
         estimator.addImu(ev.imu);
         if (out_odom_imu) {
           if (auto p = estimator.imuRatePose()) out_odom_imu->write(ldds::toOdometryMsg(*p, "world", "imu0"));
         }
         continue;
       }
+      lmsckf::msckf::Estimator& estimator = *estimator_ptr;
       if (ev.bias) estimator.addGyroBias(*ev.bias);
-      const auto odom = estimator.addFeatures(ev.frame);
+      auto odom = estimator.addFeatures(ev.frame);
+      const auto st = estimator.status();
+      world.update(st.initialized);
       if (odom) {
+        world.apply(*odom);
         out_odom.write(ldds::toOdometryMsg(*odom, "world", "imu0"));
         ++odometry;
         status.countOut();
@@ -120,26 +170,37 @@ int run(int argc, char** argv) {
       ack.name(opt.name);
       out_ack.write(ack);
       forced += ev.forced ? 1 : 0;
-      const auto st = estimator.status();
       // Say it when the filter diverges or (re)initializes: a user watching the log should not have to
       // poll the status topic to learn why odometry stopped.
-      if (st.divergences != last_divergences) {
-        std::cerr << "msckf_backend: divergence " << st.divergences << " at t_ns=" << ev.t_ns << ": "
-                  << st.last_divergence << "\n";
-        last_divergences = st.divergences;
+      const int divergences = divergences_before + st.divergences;
+      if (divergences != last_divergences) {
+        std::cerr << "msckf_backend: divergence " << divergences << " at t_ns=" << ev.t_ns << ": " << st.last_divergence
+                  << "\n";
+        last_divergences = divergences;
       }
       if (st.initialized != last_initialized) {
         std::cerr << "msckf_backend: " << (st.initialized ? "initialized" : "not initialized") << " at t_ns=" << ev.t_ns
-                  << " (" << st.message << ")\n";
+                  << " (" << st.message << ")"
+                  << (st.initialized && (restarts > 0 || world.worldFrames() > 1)
+                          ? ": a new world frame, its first poses are flagged in their covariance"
+                          : "")
+                  << "\n";
         last_initialized = st.initialized;
       }
-      status.setState(st.divergences > 0 && !st.initialized ? "diverged" : st.initialized ? "running" : "initializing");
+      status.setState(st.initialized                          ? "running"
+                      : st.divergences > 0 && !st.initialized ? "diverged"
+                      : world.reinitializing()                ? "reinitializing"
+                                                              : "initializing");
+      status.setDetail("world_frames", std::to_string(world.worldFrames()));
+      status.setDetail("new_world_frame_poses", std::to_string(world.flaggedPoses()));
       status.setDetail("message", st.message);
       status.setDetail("frames", std::to_string(st.frames));
       status.setDetail("odometry", std::to_string(odometry));
       status.setDetail("window", std::to_string(st.window_size));
-      status.setDetail("divergences", std::to_string(st.divergences));
-      status.setDetail("resets", std::to_string(st.resets));
+      status.setDetail("divergences", std::to_string(divergences));
+      status.setDetail("imu_gap_resets", std::to_string(gap_resets));
+      status.setDetail("imu_gap_reinits", std::to_string(gap_reinits));
+      status.setDetail("resets", std::to_string(resets_before + st.resets));
       status.setDetail("mean_frame_ms", std::to_string(st.mean_frame_ms));
       status.setDetail("released_by_timeout", std::to_string(forced));
       imu_bias.reportCounts(status);

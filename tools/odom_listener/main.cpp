@@ -10,7 +10,10 @@
 // the replay's status: clock_t0_ns, clock_wall0_ns, speed; so it is valid
 // for realtime and <k>x replays on the same host). Exits after --count
 // poses, after --idle-exit seconds without a pose (once one arrived), or on
-// Ctrl-C, with a summary (poses, rate, latency p50/p90/p95/p99/max).
+// Ctrl-C, with a summary (poses, rate, latency p50/p90/p95/p99/max, new
+// world frames). A restarted backend is a new writer on the same topic: the
+// subscription stays and poses come again; the first poses of its new world
+// frame are flagged (dds/world_frame.h) and logged here as "new world frame".
 // --stages also subscribes to /cam0/image_raw, /cam0/image_enhanced and
 // /lmsckf/features and reports the same latency at each of them (cumulative:
 // where along the graph the time goes; costs one more image reader each).
@@ -31,6 +34,7 @@
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
+#include "dds/world_frame.h"
 
 namespace {
 namespace ldds = lmsckf::dds;
@@ -63,7 +67,8 @@ int run(int argc, char** argv) {
   std::mutex m;
   std::condition_variable cv;
   std::vector<double> latency_ms;
-  uint64_t poses = 0, window_poses = 0;
+  uint64_t poses = 0, window_poses = 0, world_frames = 0;
+  bool last_flagged = false;
   bool have_clock = false;
   int64_t clock_t0 = 0, wall0 = 0;
   double speed = 0.0;
@@ -125,6 +130,14 @@ int run(int argc, char** argv) {
             return;
           }
           std::lock_guard<std::mutex> lock(m);
+          // A flagged pose after unflagged ones (or first of all) starts a world frame.
+          const bool flagged = ldds::isNewWorldFrame(o);
+          if (flagged && (!last_flagged || poses == 0)) {
+            ++world_frames;
+            std::fprintf(stderr, "odom_listener: new world frame at t=%.3f s (%s)\n", lmsckf::toSeconds(o.t_ns),
+                         dds_topic.c_str());
+          }
+          last_flagged = flagged;
           ++poses;
           ++window_poses;
           last_rx = std::chrono::steady_clock::now();
@@ -195,7 +208,8 @@ int run(int argc, char** argv) {
   stage_features.reset();
   std::lock_guard<std::mutex> lock(m);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
-  std::printf("odom_listener summary: %llu poses in %.2f s", static_cast<unsigned long long>(poses), secs);
+  std::printf("odom_listener summary: %llu poses in %.2f s, %llu new world frames",
+              static_cast<unsigned long long>(poses), secs, static_cast<unsigned long long>(world_frames));
   if (!latency_ms.empty())
     std::printf(
         ", latency (image scheduled -> odometry received) p50 %.2f ms p90 %.2f ms p95 %.2f ms p99 %.2f ms max %.2f ms",
