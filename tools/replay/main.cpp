@@ -4,7 +4,8 @@
 //
 //   lmsckf_replay --dataset DIR|FILE.bag [--calib DIR] [--rate realtime|lossless|<k>x] [--start S]
 //                 [--duration S] [--loop N] [--wait-for NAMES] [--ack-timeout-ms N]
-//                 [--no-progress] [common DDS flags: --domain --transport --remap ...]
+//                 [--no-progress] [--inject FAULTS [--seed N]]
+//                 [common DDS flags: --domain --transport --remap ...]
 //
 // Rate control:
 //   realtime  stamps paced at wall-clock speed (default)
@@ -20,6 +21,9 @@
 // A bag is checked whole before anything is published (dataset_bag/rosbag_source.h);
 // --calib (a EuRoC folder or mav0 with sensor.yaml files) makes it check the
 // image size against that calibration, else all images must share one size.
+// --inject puts faults into the published streams (fault_injection.h: dropped
+// images, IMU gaps, duplicates, swaps, NaN/Inf, corrupt images, a burst); what
+// was injected is in the status details injected_<kind> and the summary.
 // The replay's own status carries the pacing clock (clock_t0_ns,
 // clock_wall0_ns, speed) so lmsckf_odom_listener can measure latency from
 // the scheduled image publication.
@@ -39,6 +43,7 @@
 #include "dds/component.h"
 #include "dds/conversions.h"
 #include "dds/input_status.h"
+#include "fault_injection.h"
 #include "pipeline/input_guard.h"
 
 namespace {
@@ -76,6 +81,8 @@ int run(int argc, char** argv) {
   const int loops = std::stoi(ldds::takeOption(opt.extra, "--loop", "1"));
   const int ack_timeout_ms = std::stoi(ldds::takeOption(opt.extra, "--ack-timeout-ms", "5000"));
   const bool progress = !ldds::takeFlag(opt.extra, "--no-progress");
+  const std::string inject = ldds::takeOption(opt.extra, "--inject", "");
+  const uint64_t seed = std::stoull(ldds::takeOption(opt.extra, "--seed", "1"));
   const bool lossless = rate == "lossless";
   const std::set<std::string> wait_for =
       splitNames(ldds::takeOption(opt.extra, "--wait-for", lossless ? "msckf_backend" : ""));
@@ -90,6 +97,7 @@ int run(int argc, char** argv) {
     if (!(speed > 0.0)) throw lmsckf::InputError("--rate", "speed factor must be > 0, got '" + rate + "'");
   }
   if (lossless) opt.best_effort = false;
+  lmsckf::replay::FaultInjector faults(inject, seed);
 
   const std::unique_ptr<lmsckf::SequenceSource> source = lmsckf::openSequence(dataset_dir, calib_dir);
   for (const auto& w : source->warnings()) std::cerr << "replay: warning: " << w << "\n";
@@ -97,6 +105,7 @@ int run(int argc, char** argv) {
   if (frame_stamps_ns.empty()) throw lmsckf::InputError(dataset_dir, "no stereo frames");
   const int64_t first_ns = frame_stamps_ns.front();
   const int64_t span_ns = frame_stamps_ns.back() - first_ns;
+  faults.setOrigin(first_ns);
   lmsckf::SequencePlayer::Options po;
   po.start_ns = first_ns + lmsckf::toNanoseconds(start_s);
   po.end_ns = duration_s > 0.0 ? po.start_ns + lmsckf::toNanoseconds(duration_s) : INT64_MAX;
@@ -200,9 +209,11 @@ int run(int argc, char** argv) {
       }
       if (!have) break;
       const int64_t t = (ev.kind == lmsckf::SequencePlayer::Event::Kind::kImu ? ev.imu.t_ns : ev.stereo.t_ns) + shift;
+      const int64_t t_clip = t - shift;  // the clip's own time base (fault times)
       if (!lossless) {
-        const auto due =
-            t_start + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(t - clock_t0_ns) / speed));
+        const double ahead_ns = faults.burstAheadS(t_clip) * 1e9;
+        const auto due = t_start + std::chrono::nanoseconds(
+                                       static_cast<int64_t>((static_cast<double>(t - clock_t0_ns) - ahead_ns) / speed));
         const auto now = Clock::now();
         if (due > now)
           std::this_thread::sleep_until(due);  // pacing a real-time stream, not synchronization
@@ -212,8 +223,10 @@ int run(int argc, char** argv) {
       if (ev.kind == lmsckf::SequencePlayer::Event::Kind::kImu) {
         lmsckf::ImuSample s = ev.imu;
         s.t_ns = t;
-        if (!imu.write(ldds::toImuMsg(s, "imu0"))) ++dropped;
-        ++imu_count;
+        for (const auto& m_imu : faults.imu(ldds::toImuMsg(s, "imu0"), t_clip)) {
+          if (!imu.write(m_imu)) ++dropped;
+          ++imu_count;
+        }
         if (pending_ack && t > pending_t) {
           waitAck(pending_t);
           pending_ack = false;
@@ -232,13 +245,15 @@ int run(int argc, char** argv) {
       bool ok = true;
       if (ev.stereo.hasCam1()) {
         ldds::toImageMsg(ev.stereo.cam1, t, "cam1", msg1);
-        ok = cam1.write(msg1) && ok;
       } else {
         ++missing_right;
-        ok = cam1.write(ldds::emptyImageMsg(t, "cam1")) && ok;
+        msg1 = ldds::emptyImageMsg(t, "cam1");
       }
+      if (faults.image(msg1, t_clip, false)) ok = cam1.write(msg1) && ok;
       ldds::toImageMsg(ev.stereo.cam0, t, "cam0", msg0);
-      ok = cam0.write(msg0) && ok;
+      if (faults.image(msg0, t_clip, true)) ok = cam0.write(msg0) && ok;
+      if (!faults.empty())
+        for (const auto& [kind, n] : faults.counts()) status.setDetail("injected_" + kind, std::to_string(n));
       if (!ok) ++dropped;
       ++frames;
       status.countOut();
@@ -272,6 +287,11 @@ int run(int argc, char** argv) {
       interrupted ? " (interrupted)" : "");
   std::fflush(stdout);
   if (guard.dropped() > 0) std::cerr << "replay: dropped inputs: " << guard.summary() << "\n";
+  if (!faults.empty()) {
+    std::printf("replay injected: %s\n", faults.summary().empty() ? "nothing" : faults.summary().c_str());
+    std::fflush(stdout);
+    for (const auto& [kind, n] : faults.counts()) status.setDetail("injected_" + kind, std::to_string(n));
+  }
   status.stop();
   if (!stop) ldds::requestShutdown();
   sig.join();
