@@ -116,6 +116,9 @@ int run(int argc, char** argv) {
       std::lock_guard<std::mutex> lock(m);
       status.setDetail("pair_drops", std::to_string(pairer.drops()));
       status.setDetail("queue_drops", std::to_string(queue_drops));
+      // Images the middleware reports lost (a reliable keep-last writer overwrote them before they were
+      // delivered, or best-effort gaps): no one else can count those.
+      status.setDetail("transport_lost", std::to_string(r0.lost() + r1.lost()));
       ldds::reportInputDrops(status, guard);
     }
   });
