@@ -262,6 +262,16 @@ class Faults : public ::testing::Test {
       ASSERT_TRUE(foreign_.empty()) << "domain " << domain_ << " is used by another graph (" << foreign_
                                     << "): its streams were mixed into this one; rerun";
     }
+    // Without a kill, every image the replay published and did not drop reaches the enhancer: wait
+    // until its status says so (it publishes every second), so the final counts are complete.
+    if (killed_.empty() && replay_pids_.size() == 1)
+      waitStatus(20s, [&] {
+        const Status& e = status_["stereo_enhancer"];
+        const Status& r = status_["replay"];
+        return !r.alive &&
+               static_cast<long>(e.messages_in) + e.detail("transport_lost") + r.detail("injected_dropped_images") >=
+                   2 * static_cast<long>(r.messages_out);
+      });
     // The last frame's pose (the backend releases it on the IMU sample at its stamp).
     EXPECT_TRUE(waitPoseAt(kClipS - 0.5, 30s)) << "odometry did not reach the end of the clip\n"
                                                << slurp(log("launch"));
