@@ -55,6 +55,9 @@ class WorldFrameAnnouncer {
     --flag_left_;
     ++flagged_;
   }
+  /// True while the poses of the current world frame are still being flagged (the IMU-rate odometry
+  /// marks its poses over the same span without counting them).
+  bool flagging() const { return flag_left_ > 0; }
   /// World frames started by this process (0 before the first initialization).
   int worldFrames() const { return frames_; }
   uint64_t flaggedPoses() const { return flagged_; }

@@ -147,7 +147,10 @@ int run(int argc, char** argv) {
         lmsckf::msckf::Estimator& estimator = *estimator_ptr;
         estimator.addImu(ev.imu);
         if (out_odom_imu) {
-          if (auto p = estimator.imuRatePose()) out_odom_imu->write(ldds::toOdometryMsg(*p, "world", "imu0"));
+          if (auto p = estimator.imuRatePose()) {
+            if (world.flagging()) ldds::markNewWorldFrame(*p);
+            out_odom_imu->write(ldds::toOdometryMsg(*p, "world", "imu0"));
+          }
         }
         continue;
       }
