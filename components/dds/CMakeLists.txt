@@ -6,3 +6,6 @@ add_library(lmsckf_dds STATIC ${_srcs})
 target_include_directories(lmsckf_dds PUBLIC ${PROJECT_SOURCE_DIR}/components)
 target_link_libraries(lmsckf_dds PUBLIC lmsckf_idl lmsckf_common Threads::Threads PRIVATE lmsckf_warnings)
 add_library(lmsckf::dds ALIAS lmsckf_dds)
+# DDS-Security enclave checks (dds/security.cpp): OpenSSL, as Fast DDS' plugins.
+find_package(OpenSSL REQUIRED)
+target_link_libraries(lmsckf_dds PRIVATE OpenSSL::Crypto)

@@ -17,6 +17,9 @@ ComponentOptions ComponentOptions::parse(int argc, char** argv, const std::strin
   o.name = default_name;
   o.dds.name = default_name;
   if (const char* d = std::getenv("LMSCKF_DOMAIN_ID")) o.dds.domain_id = std::atoi(d);
+  const char* ros_security = std::getenv("ROS_SECURITY_ENABLE");
+  if (const char* k = std::getenv("ROS_SECURITY_KEYSTORE"); k && ros_security && std::string(ros_security) == "true")
+    o.dds.keystore = k;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -40,6 +43,10 @@ ComponentOptions ComponentOptions::parse(int argc, char** argv, const std::strin
       o.dds.initial_peers.push_back(value());
     } else if (a == "--remap") {
       o.remaps.add(value());
+    } else if (a == "--keystore") {
+      o.dds.keystore = value();
+    } else if (a == "--enclave") {
+      o.dds.enclave = value();
     } else if (a == "--best-effort") {
       o.best_effort = true;
     } else if (a == "--name") {
@@ -54,6 +61,7 @@ ComponentOptions ComponentOptions::parse(int argc, char** argv, const std::strin
   }
   if (o.dds.domain_id < 0 || o.dds.domain_id > 232)
     throw InputError("--domain", "must be in [0, 232], got " + std::to_string(o.dds.domain_id));
+  if (o.dds.enclave.empty()) o.dds.enclave = "/lmsckf/" + o.name;
   return o;
 }
 

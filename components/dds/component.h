@@ -5,6 +5,10 @@
 //   <component> [--params FILE] [--domain N] [--transport shm+udp|udp|shm]
 //               [--dds-profile FILE.xml] [--peer IPv4]... [--remap from:=to]...
 //               [--best-effort] [--name NAME] [--status-period S]
+//               [--keystore DIR [--enclave /lmsckf/NAME]]
+// --keystore turns DDS-Security on (dds/security.h); the enclave defaults to
+// /lmsckf/<name>. As in ROS 2, ROS_SECURITY_ENABLE=true with
+// ROS_SECURITY_KEYSTORE=DIR in the environment does the same.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/error.h"
+#include "dds/security.h"
 
 namespace lmsckf::dds {
 
@@ -44,6 +45,8 @@ ParticipantConfig ParticipantConfig::fromYaml(const ConfigNode& node) {
   node.read("profile_file", c.profile_file);
   node.read("profile_name", c.profile_name);
   node.read("initial_peers", c.initial_peers);
+  node.read("keystore", c.keystore);
+  node.read("enclave", c.enclave);
   node.finish();
   return c;
 }
@@ -94,7 +97,21 @@ Participant::Participant(const ParticipantConfig& config) : config_(config) {
   // FASTRTPS_DEFAULT_PROFILES_FILE (measured, see fastdds.md).
   factory->load_profiles();
   const bool xml = !config.profile_file.empty() || std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") != nullptr;
-  if (xml && !config.profile_name.empty()) {
+  if (!config.keystore.empty()) {
+    if (xml)
+      throw InputError("keystore",
+                       "DDS-Security from a keystore cannot be combined with a Fast DDS XML profile "
+                       "(put the dds.sec.* properties into the XML instead)");
+    // Every file checked first: a bad one is refused here, by name.
+    const SecurityEnclave enclave = SecurityEnclave::inKeystore(config.keystore, config.enclave);
+    validateEnclave(enclave);
+    fdds::DomainParticipantQos qos = measuredQos(config);
+    addSecurityProperties(enclave, qos);
+    participant_ = factory->create_participant(config.domain_id, qos);
+    if (participant_ == nullptr)
+      throw std::runtime_error("Fast DDS refused the DDS-Security configuration of enclave " + enclave.dir +
+                               " on domain " + std::to_string(config.domain_id) + " (its log above says why)");
+  } else if (xml && !config.profile_name.empty()) {
     participant_ = factory->create_participant_with_profile(config.domain_id, config.profile_name);
   } else if (xml) {
     participant_ = factory->create_participant(config.domain_id, factory->get_default_participant_qos());

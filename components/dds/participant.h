@@ -40,9 +40,13 @@ struct ParticipantConfig {
   std::string profile_name;
   /// Unicast discovery peers (IPv4 addresses) in addition to multicast.
   std::vector<std::string> initial_peers;
+  /// DDS-Security (dds/security.h): an SROS2-layout keystore and this
+  /// participant's enclave in it ("/lmsckf/replay"); "" keystore = off.
+  std::string keystore;
+  std::string enclave;
 
   /// Keys: domain_id, name, transport, shm_segment_bytes, udp_buffer_bytes,
-  /// profile_file, profile_name, initial_peers.
+  /// profile_file, profile_name, initial_peers, keystore, enclave.
   static ParticipantConfig fromYaml(const ConfigNode& node);
 };
 

@@ -42,6 +42,33 @@ GraphSpec GraphSpec::load(const std::string& file, const std::map<std::string, s
   for (auto& kv : g.vars) kv.second = substitute(kv.second, builtin, file + ": vars." + kv.first);
   g.vars["graph_dir"] = builtin.at("graph_dir");
   for (const auto& kv : overrides) g.vars[kv.first] = kv.second;
+  root.read("keystore", g.keystore);
+  if (!g.keystore.empty()) {
+    g.keystore = substitute(g.keystore, g.vars, root.keyPath("keystore"));
+    if (std::filesystem::path(g.keystore).is_relative()) g.keystore = (base / g.keystore).lexically_normal().string();
+    if (!std::filesystem::is_directory(g.keystore))
+      root.fail("keystore", "no keystore at " + g.keystore + " (make one with tools/security/create_keystore.sh)");
+  }
+  std::string base_file;
+  root.read("base", base_file);
+  if (!base_file.empty()) {
+    // A variant (e.g. one_host_secure.yaml): the base graph's components with
+    // this file's vars (then --set) in force, and its domain_id, transport,
+    // hosts and keystore where it gives them.
+    if (root.has("components")) root.fail("components", "a graph with base: uses the base's components");
+    root.finish();
+    base_file = substitute(base_file, g.vars, root.keyPath("base"));
+    if (std::filesystem::path(base_file).is_relative()) base_file = (base / base_file).lexically_normal().string();
+    std::map<std::string, std::string> vars = g.vars;
+    vars.erase("graph_dir");  // the base's own folder
+    GraphSpec b = load(base_file, vars);
+    b.file = file;
+    if (root.has("domain_id")) b.domain_id = g.domain_id;
+    if (root.has("transport")) b.transport = g.transport;
+    if (root.has("hosts")) b.hosts = g.hosts;
+    if (!g.keystore.empty()) b.keystore = g.keystore;
+    return b;
+  }
   if (!root.has("components")) root.fail("components", "is required (a list)");
   const YAML::Node list = root.raw()["components"];
   if (!list.IsSequence()) root.fail("components", "must be a list");
@@ -73,6 +100,7 @@ GraphSpec GraphSpec::load(const std::string& file, const std::map<std::string, s
                                       : ComponentSpec::Restart::kOnFailure;
     n.readInRange("max_restarts", c.max_restarts, 0, 1000);
     n.read("ends_graph", c.ends_graph);
+    n.read("enclave", c.enclave);
     n.finish();
     if (!names.insert(c.name).second) n.fail("name", "duplicate component name '" + c.name + "'");
     g.components.push_back(c);
@@ -85,6 +113,8 @@ std::vector<std::string> GraphSpec::commandLine(const ComponentSpec& c, const st
   argv.push_back(c.exe.find('/') == std::string::npos ? bin_dir + "/" + c.exe : c.exe);
   argv.insert(argv.end(), {"--domain", std::to_string(domain_id), "--transport", transport, "--name", c.name});
   if (!c.params.empty()) argv.insert(argv.end(), {"--params", c.params});
+  if (!keystore.empty()) argv.insert(argv.end(), {"--keystore", keystore});
+  if (!keystore.empty() && !c.enclave.empty()) argv.insert(argv.end(), {"--enclave", c.enclave});
   for (const auto& kv : c.remap) argv.insert(argv.end(), {"--remap", kv.first + ":=" + kv.second});
   argv.insert(argv.end(), c.args.begin(), c.args.end());
   return argv;
