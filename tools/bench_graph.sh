@@ -13,7 +13,7 @@
 #
 #   tools/bench_graph.sh [--duration S] [--dataset DIR] [--build DIR] [--work DIR]
 #                        [--graph FILE] [--domain N] [--interval S] [--drain S]
-#                        [--plot [PNG]]
+#                        [--plot [PNG]] [--secure]
 #   --duration S   clip length when the clip is generated (default 60)
 #   --dataset DIR  replay this EuRoC-layout folder instead of the synthetic clip
 #   --build DIR    build folder with bin/ (default build)
@@ -25,6 +25,10 @@
 #   --drain S      after the replay ends, S seconds for frames in flight (default 1)
 #   --plot [PNG]   also draw RSS and CPU over time with gnuplot (default
 #                  docs/img/bench_graph.png)
+#   --secure       run GRAPH and then its DDS-Security variant (GRAPH without
+#                  .yaml + _secure.yaml, keystore made in WORK/keystore by
+#                  tools/security/create_keystore.sh) on the same clip; outputs
+#                  in WORK/plain and WORK/secure, comparison in WORK/secure_vs_plain.txt
 # Outputs in WORK: samples.csv (t_s,phase,process,pid,cpu_s,cpu_pct,rss_mib),
 # graph.log (every process's output), status_final.txt, odometry.tum, table.txt.
 set -euo pipefail
@@ -44,6 +48,7 @@ domain=$((100 + $$ % 100))
 interval=1
 drain=1
 plot=""
+secure=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) duration=$2; shift 2 ;;
@@ -56,6 +61,7 @@ while [ $# -gt 0 ]; do
     --drain) drain=$2; shift 2 ;;
     --plot)
       if [ $# -gt 1 ] && [ "${2#--}" = "$2" ]; then plot=$2; shift 2; else plot=docs/img/bench_graph.png; shift; fi ;;
+    --secure) secure=1; shift ;;
     -h | --help) usage ;;
     *) echo "bench_graph: unknown argument '$1'" >&2; usage ;;
   esac
@@ -91,17 +97,20 @@ fi
 [ -d "$dataset/mav0" ] || { echo "bench_graph: $dataset has no mav0/" >&2; exit 2; }
 dataset=$(cd "$dataset" && pwd)
 
-# ---- run ------------------------------------------------------------------------
-log=$work/graph.log
-csv=$work/samples.csv
-status_txt=$work/status_final.txt
-rm -f "$log" "$csv" "$status_txt" "$work/odometry.tum"
+bench_run() {
+graph=$1 out=$2 keystore=${3:-}
+# ---- one graph run: bench_run GRAPH OUT [KEYSTORE]; ok=1 when nothing was dropped or lost ----------
+mkdir -p "$out"
+log=$out/graph.log
+csv=$out/samples.csv
+status_txt=$out/status_final.txt
+rm -f "$log" "$csv" "$status_txt" "$out/odometry.tum"
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 echo "== graph $graph on domain $domain, replay at real time; sampling every ${interval} s (load average $load_before)"
-"$bin/lmsckf_status" --domain "$domain" --final > "$status_txt" 2> "$work/status.err" &
+"$bin/lmsckf_status" --domain "$domain" --final ${keystore:+--keystore "$keystore"} > "$status_txt" 2> "$out/status.err" &
 status_pid=$!
 "$bin/lmsckf_launch" "$graph" --domain "$domain" --drain-s "$drain" --set dataset="$dataset" --set rate=realtime \
-  --set tum="$work/odometry.tum" > "$log" 2>&1 &
+  --set tum="$out/odometry.tum" ${keystore:+--set keystore="$keystore"} > "$log" 2>&1 &
 launch_pid=$!
 cleanup() {
   kill -INT "$launch_pid" 2> /dev/null || true
@@ -188,7 +197,7 @@ load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 replay_line=$(grep -a 'replay summary:' "$log" | tail -n 1 || true)
 listener_line=$(grep -a 'odom_listener summary:' "$log" | tail -n 1 || true)
 restarts=$(grep -c '^\[launch\] .*: restart ' "$log" || true)
-table=$work/table.txt
+table=$out/table.txt
 {
   echo "== lmsckf graph benchmark: $(basename "$graph"), replay realtime, clip $dataset"
   echo "   $(date -u '+%Y-%m-%d %H:%M UTC'), $ncpu cores, load average before $load_before, after $load_after"
@@ -287,6 +296,44 @@ table=$work/table.txt
 } | tee "$table"
 grep -q '^RESULT: 0 dropped, 0 lost' "$table" && ok=1 || ok=0
 echo "(samples: $csv; log: $log; launcher exit $launch_rc)"
+
+}
+
+if [ "$secure" = 1 ]; then
+  # Plain and secure graph back to back on the same clip, then the comparison.
+  keystore_dir=$work/keystore
+  rm -rf "$keystore_dir"
+  tools/security/create_keystore.sh "$keystore_dir" > /dev/null
+  secure_graph=${graph%.yaml}_secure.yaml
+  [ -f "$secure_graph" ] || { echo "bench_graph: no secure variant $secure_graph" >&2; exit 2; }
+  bench_run "$graph" "$work/plain"
+  ok_plain=$ok
+  bench_run "$secure_graph" "$work/secure" "$keystore_dir"
+  ok_secure=$ok
+  ok=$((ok_plain * ok_secure))
+  cmp_line() {  # the two tables' values of one measure
+    awk -v what="$1" '
+      FNR == 1 { f++ }
+      what == "cpu" && /^all graph processes/ { v[f] = $4 }
+      what == "rss" && NF == 7 && $2 ~ /^[0-9.]+$/ { v[f] += $6 }
+      what ~ /^p/ && /^latency image scheduled/ { for (i = 1; i <= NF; ++i) if ($i == what) v[f] = $(i + 1) + 0 }
+      END { printf "%s %s", v[1], v[2] }' "$work/plain/table.txt" "$work/secure/table.txt"
+  }
+  {
+    echo "== plain vs secure (DDS-Security: PKI-DH, Access-Permissions, AES-GCM-GMAC; same clip, back to back)"
+    read -r a b <<< "$(cmp_line cpu)"
+    awk -v a="$a" -v b="$b" 'BEGIN { printf "CPU of all graph processes: plain %.1f %%, secure %.1f %% of one core (secure/plain %.3f)\n", a, b, b / a }'
+    read -r a b <<< "$(cmp_line rss)"
+    awk -v a="$a" -v b="$b" 'BEGIN { printf "max RSS summed over processes: plain %.1f MiB, secure %.1f MiB (+%.1f MiB)\n", a, b, b - a }'
+    for p in p50 p95 p99; do
+      read -r a b <<< "$(cmp_line $p)"
+      awk -v p="$p" -v a="$a" -v b="$b" 'BEGIN { printf "latency %s: plain %.1f ms, secure %.1f ms (%+.1f ms)\n", p, a, b, b - a }'
+    done
+  } | tee "$work/secure_vs_plain.txt"
+  work=$work/secure  # the plot, if asked for, is of the secure run
+else
+  bench_run "$graph" "$work"
+fi
 
 # ---- plot -----------------------------------------------------------------------
 if [ -n "$plot" ]; then

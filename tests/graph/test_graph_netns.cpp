@@ -12,6 +12,10 @@
 // lossless replay reproduces lmsckf_run on the same clip (<= 1 mm per pose).
 // Discovery is the deployment default (multicast, domain 7 of the graph
 // file); the namespaces see no other network, so nothing can cross-talk.
+// The same with DDS-Security (two_hosts_secure.yaml, a keystore made at test
+// time): same trajectory, and a capture of every packet on the veth holds no
+// pose of the trajectory and no odometry topic name, although the odometry
+// crosses it (a second listener on the sensor side receives it).
 // Needs root (ip netns, mount); skips with the reason otherwise.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -31,6 +35,7 @@
 #include <vector>
 
 #include "graph/graph_test_support.h"
+#include "security/wire_evidence.h"
 
 namespace {
 
@@ -218,9 +223,10 @@ class GraphTwoHosts : public ::testing::Test {
     net_.reset();  // kills leftovers, deletes namespaces and veth
     if (!HasFailure() && !dir_.empty()) fs::remove_all(dir_);
   }
-  /// lmsckf_launch two_hosts.yaml --host `side` inside its namespace.
-  Child startSide(const std::string& ns, const std::string& side, const std::vector<std::string>& sets) {
-    std::vector<std::string> argv = {kBin + "/lmsckf_launch", kSrc + "/launch_cfg/two_hosts.yaml", "--host", side};
+  /// lmsckf_launch `graph` (launch_cfg/) --host `side` inside its namespace.
+  Child startSide(const std::string& ns, const std::string& side, const std::vector<std::string>& sets,
+                  const std::string& graph = "two_hosts.yaml") {
+    std::vector<std::string> argv = {kBin + "/lmsckf_launch", kSrc + "/launch_cfg/" + graph, "--host", side};
     for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
     Child c = spawnCommand(TwoHostNetwork::inSide(ns, (dir_ / (side + ".shm_dev")).string(), argv),
                            (dir_ / (side + ".log")).string());
@@ -287,6 +293,74 @@ TEST_F(GraphTwoHosts, LosslessReplayAcrossNamespacesOverUdpReproducesLmsckfRun) 
             << diff.max_position_m * 1e3 << " mm; estimator veth received " << rx / 1e6 << " MB (images "
             << payload / 1e6 << " MB); graph " << graph_s << " s\n";
   EXPECT_LE(diff.max_position_m, 1e-3);
+}
+
+TEST_F(GraphTwoHosts, SecureGraphMatchesLmsckfRunAndPutsNoPlaintextOdometryOnTheVeth) {
+  const std::string ref = (dir_ / "ref.tum").string();
+  const std::string err = runReference(clip_, ref, (dir_ / "run.log").string());
+  ASSERT_TRUE(err.empty()) << err;
+  const auto expected = readTum(ref);
+  ASSERT_GT(expected.size(), 10u) << "lmsckf_run produced too few poses to compare";
+  const std::string keystore = (dir_ / "keystore").string(), ks_log = (dir_ / "keystore.log").string();
+  ASSERT_EQ(runCommand({"bash", kSrc + "/tools/security/create_keystore.sh", keystore}, ks_log), 0) << slurp(ks_log);
+
+  lmsckf::test::security::PacketCapture capture;
+  const std::string why = capture.start(net_->estimator(), TwoHostNetwork::kEstimatorIf);
+  ASSERT_TRUE(why.empty()) << why;
+  // A planner on the sensor host: the odometry must cross the veth to reach it
+  // (UDP only: its /dev/shm is not the sensor launcher's).
+  const std::string remote_tum = (dir_ / "sensor_listener.tum").string();
+  Child remote = spawnCommand(
+      TwoHostNetwork::inSide(net_->sensor(), (dir_ / "listener.shm_dev").string(),
+                             {kBin + "/lmsckf_odom_listener", "--domain", "7", "--transport", "udp", "--keystore",
+                              keystore, "--enclave", "/lmsckf/odom_listener", "--name", "sensor_listener", "--tum",
+                              remote_tum, "--count", std::to_string(expected.size()), "--quiet"}),
+      (dir_ / "sensor_listener.log").string());
+  const std::string got = (dir_ / "graph.tum").string();
+  sides_.push_back(startSide(net_->estimator(), "estimator",
+                             {"keystore=" + keystore, "calib=" + clip_, "tum=" + got,
+                              "count=" + std::to_string(expected.size()), "max_wait_ms=1000"},
+                             "two_hosts_secure.yaml"));
+  sides_.push_back(startSide(net_->sensor(), "sensor", {"keystore=" + keystore, "dataset=" + clip_, "rate=lossless"},
+                             "two_hosts_secure.yaml"));
+  const std::string sensor_log = (dir_ / "sensor.log").string(), estimator_log = (dir_ / "estimator.log").string();
+  EXPECT_EQ(reap(sides_[1], 150s), 0) << slurp(sensor_log);
+  EXPECT_EQ(reap(sides_[0], 30s), 0) << slurp(estimator_log);
+  stop(remote);  // it has normally exited after --count poses
+  remote.pid = -1;
+  capture.stop();
+  const std::string sensor_out = slurp(sensor_log);
+  EXPECT_NE(sensor_out.find("dropped 0,"), std::string::npos) << sensor_out;
+  EXPECT_NE(sensor_out.find("ack timeouts 0"), std::string::npos) << sensor_out;
+
+  const auto actual = readTum(got);
+  ASSERT_EQ(actual.size(), expected.size()) << slurp(estimator_log);
+  const TrajectoryDiff diff = comparePositions(expected, actual);
+  ASSERT_TRUE(diff.missing_us.empty()) << "pose at t=" << diff.missing_us.front() << " us missing";
+  EXPECT_LE(diff.max_position_m, 1e-3);
+  // The odometry crossed the veth (to an authorized reader) ...
+  const auto remote_poses = readTum(remote_tum);
+  EXPECT_GT(remote_poses.size(), 0u) << slurp((dir_ / "sensor_listener.log").string());
+  // ... and the capture saw the graph's traffic ...
+  const uint64_t payload = imagePayloadBytes(clip_);
+  EXPECT_GE(capture.bytes().size(), payload) << "the capture missed the images";
+  // ... but none of it in plaintext: no position of the trajectory, no odometry
+  // frame id "world" as CDR. (Topic names do appear: the permissions documents
+  // travel in clear in the authentication handshake, as the standard has it.)
+  std::vector<std::array<double, 3>> positions;
+  for (const auto& [t_us, v] : expected) positions.push_back({v[0], v[1], v[2]});
+  const auto distinctive = lmsckf::test::security::distinctivePositions(positions);
+  ASSERT_GT(distinctive.size(), expected.size() / 2);
+  const auto& b = capture.bytes();
+  const auto hits = lmsckf::test::security::findPoseBytes(b, distinctive);
+  EXPECT_TRUE(hits.empty()) << hits.size() << " pose values in plaintext, first at byte " << hits.front();
+  EXPECT_FALSE(lmsckf::test::security::contains(b, lmsckf::test::security::cdrString("world")))
+      << "an odometry header in plaintext";
+  std::cout << "secure two namespaces vs lmsckf_run: " << diff.compared << " poses, max position difference "
+            << diff.max_position_m * 1e3 << " mm; sensor-side listener got " << remote_poses.size()
+            << " poses; veth capture " << capture.packets() << " packets (" << capture.udpPackets() << " UDP), "
+            << b.size() / 1e6 << " MB, " << hits.size() << " of " << distinctive.size()
+            << " distinctive positions found in it\n";
 }
 
 }  // namespace

@@ -222,7 +222,7 @@ TEST_F(SecureGraph, TamperedOrUnsignedPermissionsAndAnExpiredCertificateAreRefus
   EXPECT_NE(out_e.find(expired_cert + ": certificate refused: certificate has expired"), std::string::npos) << out_e;
 }
 
-TEST(WireEvidence, PoseSearchFindsThePositionsOfAPlaintextOdometryMessage) {
+TEST(WireEvidence, PoseSearchAndFrameIdFindAPlaintextOdometryMessage) {
   lmsckf::OdometryEstimate o;
   o.t_ns = 1'403'715'275'212'143'183;
   o.p_W_B = {-0.000169248, -0.006253113, 0.008663412};
@@ -235,9 +235,11 @@ TEST(WireEvidence, PoseSearchFindsThePositionsOfAPlaintextOdometryMessage) {
   std::vector<unsigned char> bytes(100000);
   for (auto& b : bytes) b = static_cast<unsigned char>(rng());
   EXPECT_TRUE(sec::findPoseBytes(bytes, {{o.p_W_B.x(), o.p_W_B.y(), o.p_W_B.z()}}).empty());
+  EXPECT_FALSE(sec::contains(bytes, sec::cdrString("world")));
   const size_t at = 4321;  // any offset: fragments and headers shift it
   std::copy(payload.data, payload.data + payload.length, bytes.begin() + at);
   const auto hits = sec::findPoseBytes(bytes, {{o.p_W_B.x(), o.p_W_B.y(), o.p_W_B.z()}});
+  EXPECT_TRUE(sec::contains(bytes, sec::cdrString("world")));  // the header.frame_id marker
   ASSERT_EQ(hits.size(), 1u);
   EXPECT_GT(hits[0], at);
   EXPECT_LT(hits[0], at + payload.length);

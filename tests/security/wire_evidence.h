@@ -4,7 +4,9 @@
 //    (an AF_PACKET socket opened from a thread that joined the namespace; no
 //    tcpdump needed), kept as the bytes after the IP header;
 //  * findPoseBytes: where a pose (x, y, z as three consecutive doubles, the
-//    CDR of geometry_msgs/Point in nav_msgs/Odometry) occurs in a byte buffer.
+//    CDR of geometry_msgs/Point in nav_msgs/Odometry) occurs in a byte buffer;
+//  * cdrString: a string as CDR serializes it (uint32 length with the NUL, little
+//    endian, the characters, NUL), e.g. the odometry's header.frame_id "world".
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <linux/if_packet.h>
@@ -145,6 +147,19 @@ inline std::vector<size_t> findPoseBytes(const std::vector<unsigned char>& bytes
     }
   }
   return hits;
+}
+
+inline std::vector<unsigned char> cdrString(const std::string& s) {
+  const uint32_t n = static_cast<uint32_t>(s.size() + 1);
+  std::vector<unsigned char> out;
+  for (int shift = 0; shift < 32; shift += 8) out.push_back(static_cast<unsigned char>(n >> shift));
+  for (char c : s) out.push_back(static_cast<unsigned char>(c));
+  out.push_back(0);
+  return out;
+}
+
+inline bool contains(const std::vector<unsigned char>& bytes, const std::vector<unsigned char>& pattern) {
+  return std::search(bytes.begin(), bytes.end(), pattern.begin(), pattern.end()) != bytes.end();
 }
 
 }  // namespace lmsckf::test::security
