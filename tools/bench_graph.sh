@@ -323,6 +323,15 @@ if [ "$secure" = 1 ]; then
     echo "== plain vs secure (DDS-Security: PKI-DH, Access-Permissions, AES-GCM-GMAC; same clip, back to back)"
     read -r a b <<< "$(cmp_line cpu)"
     awk -v a="$a" -v b="$b" 'BEGIN { printf "CPU of all graph processes: plain %.1f %%, secure %.1f %% of one core (secure/plain %.3f)\n", a, b, b / a }'
+    # CPU time per odometry pose (work-normalized: a starved run processes fewer frames).
+    cpu_per_pose() {
+      awk -F, -v poses="$(grep -a 'odom_listener summary:' "$1/graph.log" | tail -n 1 | sed 's/.*summary: \([0-9]*\) poses.*/\1/')" '
+        NR > 1 { k = $3 ":" $4; if ($5 + 0 > c[k]) c[k] = $5 + 0 }
+        END { for (k in c) t += c[k]; printf "%.2f %d", t, poses }' "$1/samples.csv"
+    }
+    read -r ta na <<< "$(cpu_per_pose "$work/plain")"
+    read -r tb nb <<< "$(cpu_per_pose "$work/secure")"
+    awk -v ta="$ta" -v na="$na" -v tb="$tb" -v nb="$nb" 'BEGIN { printf "CPU time per odometry pose: plain %.1f ms (%.1f s / %d), secure %.1f ms (%.1f s / %d) (secure/plain %.3f)\n", 1e3 * ta / na, ta, na, 1e3 * tb / nb, tb, nb, (tb / nb) / (ta / na) }'
     read -r a b <<< "$(cmp_line rss)"
     awk -v a="$a" -v b="$b" 'BEGIN { printf "max RSS summed over processes: plain %.1f MiB, secure %.1f MiB (+%.1f MiB)\n", a, b, b - a }'
     for p in p50 p95 p99; do

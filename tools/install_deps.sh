@@ -11,7 +11,7 @@ PKGS=(
   libgtest-dev googletest libbenchmark-dev
   clang-format clang-tidy
   iproute2 gnuplot-nox
-  cyclonedds-dev cyclonedds-tools
+  cyclonedds-dev cyclonedds-tools libssl-dev
 )
 
 missing=()

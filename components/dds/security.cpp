@@ -18,26 +18,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct BioFree {
-  void operator()(BIO* b) const { BIO_free(b); }
+/// unique_ptr deleter calling OpenSSL's free function `Fn`.
+template <auto Fn>
+struct Free {
+  template <typename T>
+  void operator()(T* p) const {
+    Fn(p);
+  }
 };
-struct X509Free {
-  void operator()(X509* x) const { X509_free(x); }
-};
-struct KeyFree {
-  void operator()(EVP_PKEY* k) const { EVP_PKEY_free(k); }
-};
-struct StoreFree {
-  void operator()(X509_STORE* s) const { X509_STORE_free(s); }
-};
-struct CtxFree {
-  void operator()(X509_STORE_CTX* c) const { X509_STORE_CTX_free(c); }
-};
-struct Pkcs7Free {
-  void operator()(PKCS7* p) const { PKCS7_free(p); }
-};
-using Bio = std::unique_ptr<BIO, BioFree>;
-using Cert = std::unique_ptr<X509, X509Free>;
+using Bio = std::unique_ptr<BIO, Free<BIO_free>>;
+using Cert = std::unique_ptr<X509, Free<X509_free>>;
 
 /// The last OpenSSL error as text (and clears the queue).
 std::string sslError() {
@@ -73,9 +63,9 @@ std::string timeText(const ASN1_TIME* t) {
 }
 
 /// A store trusting exactly the CA in `ca_file`.
-std::unique_ptr<X509_STORE, StoreFree> trustOnly(const std::string& ca_file) {
+std::unique_ptr<X509_STORE, Free<X509_STORE_free>> trustOnly(const std::string& ca_file) {
   Cert ca = loadCert(ca_file);
-  std::unique_ptr<X509_STORE, StoreFree> store(X509_STORE_new());
+  std::unique_ptr<X509_STORE, Free<X509_STORE_free>> store(X509_STORE_new());
   X509_STORE_add_cert(store.get(), ca.get());
   return store;
 }
@@ -84,7 +74,7 @@ std::unique_ptr<X509_STORE, StoreFree> trustOnly(const std::string& ca_file) {
 void checkCertificate(const std::string& cert_file, const std::string& ca_file) {
   Cert cert = loadCert(cert_file);
   auto store = trustOnly(ca_file);
-  std::unique_ptr<X509_STORE_CTX, CtxFree> ctx(X509_STORE_CTX_new());
+  std::unique_ptr<X509_STORE_CTX, Free<X509_STORE_CTX_free>> ctx(X509_STORE_CTX_new());
   X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr);
   if (X509_verify_cert(ctx.get()) == 1) return;
   const int err = X509_STORE_CTX_get_error(ctx.get());
@@ -100,7 +90,7 @@ void checkCertificate(const std::string& cert_file, const std::string& ca_file) 
 
 void checkPrivateKey(const std::string& key_file, const std::string& cert_file) {
   Bio b = openFile(key_file);
-  std::unique_ptr<EVP_PKEY, KeyFree> key(PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr));
+  std::unique_ptr<EVP_PKEY, Free<EVP_PKEY_free>> key(PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr));
   if (!key) throw InputError(key_file, "is not an unencrypted PEM private key: " + sslError());
   Cert cert = loadCert(cert_file);
   if (X509_check_private_key(cert.get(), key.get()) != 1)
@@ -111,7 +101,7 @@ void checkPrivateKey(const std::string& key_file, const std::string& cert_file) 
 void checkSigned(const std::string& file, const std::string& ca_file) {
   Bio b = openFile(file);
   BIO* content = nullptr;
-  std::unique_ptr<PKCS7, Pkcs7Free> p7(SMIME_read_PKCS7(b.get(), &content));
+  std::unique_ptr<PKCS7, Free<PKCS7_free>> p7(SMIME_read_PKCS7(b.get(), &content));
   Bio content_owner(content);
   if (!p7) throw InputError(file, "is not an S/MIME signed document (sign it with openssl smime -sign): " + sslError());
   auto store = trustOnly(ca_file);
@@ -156,6 +146,10 @@ void addSecurityProperties(const SecurityEnclave& e, eprosima::fastdds::dds::Dom
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(e.governance()));
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(e.permissions()));
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  // AES-128-GCM instead of the plugin's default 256-bit keys: the images are
+  // the graph's volume and the shorter key schedule is measurably cheaper
+  // (docs/dds.md, "Secure graph").
+  p.emplace_back("dds.sec.crypto.keysize", "128");
 }
 
 }  // namespace lmsckf::dds

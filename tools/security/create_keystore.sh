@@ -10,27 +10,37 @@
 # A ROS 2 node with an enclave made from the same CA (ros2 security create_enclave
 # KEYSTORE /my/node) can join; its permissions must name the topics it uses.
 #
-#   tools/security/create_keystore.sh KEYSTORE [--days N]
+#   tools/security/create_keystore.sh KEYSTORE [--days N] [--protection data|full]
 #
-# Governance (SROS2's default document): no unauthenticated participants,
-# join access control, discovery and liveliness encrypted, every RTPS message
-# signed, every topic with read/write access control and encrypted data and
-# metadata. Permissions follow the data flow (docs/dds.md, "Secure graph"):
+# Governance: no unauthenticated participants, join access control, discovery
+# and liveliness encrypted, every topic with read/write access control and
+# encrypted (AES-GCM: authenticated) data. --protection full (SROS2's default
+# document) also encrypts every submessage (metadata) and signs every RTPS
+# message: three cryptographic passes over each image instead of one
+# (docs/dds.md, "Secure graph": measured cost); default data. Permissions follow the data flow (docs/dds.md, "Secure graph"):
 # only the replay publishes raw images and IMU, only the enhancer enhanced
 # images, only the backend odometry and frame acks; everyone may publish
 # /lmsckf/status. Private keys are generated here, never committed.
 set -euo pipefail
 
-[ $# -ge 1 ] || { echo "usage: $0 KEYSTORE [--days N]" >&2; exit 2; }
+usage() { echo "usage: $0 KEYSTORE [--days N] [--protection data|full]" >&2; exit 2; }
+[ $# -ge 1 ] || usage
 KS=$1
 shift
 DAYS=3650
+PROTECTION=data
 while [ $# -gt 0 ]; do
   case "$1" in
     --days) DAYS=$2; shift 2 ;;
-    *) echo "usage: $0 KEYSTORE [--days N]" >&2; exit 2 ;;
+    --protection) PROTECTION=$2; shift 2 ;;
+    *) usage ;;
   esac
 done
+case "$PROTECTION" in
+  data) RTPS=NONE METADATA=NONE ;;
+  full) RTPS=SIGN METADATA=ENCRYPT ;;
+  *) usage ;;
+esac
 HERE=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$KS/public" "$KS/private" "$KS/enclaves"
 chmod 700 "$KS/private"
@@ -44,7 +54,7 @@ for role in identity_ca permissions_ca; do
   ln -sfn ca.key.pem "$KS/private/$role.key.pem"
 done
 
-cat > "$KS/enclaves/governance.xml" <<'XML'
+cat > "$KS/enclaves/governance.xml" <<XML
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
@@ -57,7 +67,7 @@ cat > "$KS/enclaves/governance.xml" <<'XML'
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>SIGN</rtps_protection_kind>
+      <rtps_protection_kind>${RTPS}</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>*</topic_expression>
@@ -65,7 +75,7 @@ cat > "$KS/enclaves/governance.xml" <<'XML'
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>${METADATA}</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
