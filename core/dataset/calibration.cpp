@@ -66,15 +66,7 @@ Eigen::Isometry3d readTransform(const YAML::Node& n, const std::string& file) {
   const auto data = requiredNumbers(t, "data", 16, file + " (T_BS)");
   Eigen::Matrix4d M;
   for (size_t i = 0; i < 16; ++i) M(static_cast<int>(i / 4), static_cast<int>(i % 4)) = data[i];
-  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0.0)
-    throw InputError(file, "T_BS rotation part is not a rotation matrix");
-  // Re-orthonormalize: EuRoC prints 12 digits; the filter wants an exact rotation.
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = svd.matrixU() * svd.matrixV().transpose();
-  T.translation() = M.topRightCorner<3, 1>();
-  return T;
+  return isometryFromMatrix(M, file, "T_BS");
 }
 
 std::string resolveMav0(const std::string& dir) {
@@ -98,36 +90,32 @@ void writeMatrixRows(std::ostream& os, const Eigen::Isometry3d& T) {
   os << "]\n";
 }
 
-}  // namespace
-
-CameraCalibration loadCameraCalibration(const std::string& sensor_yaml, const std::string& name) {
-  const YAML::Node n = loadSensorYaml(sensor_yaml);
+CameraCalibration cameraFromNode(const YAML::Node& n, const std::string& source, const std::string& name) {
   CameraCalibration cam;
   cam.name = name;
-  cam.T_B_C = readTransform(n, sensor_yaml);
-  cam.rate_hz = n["rate_hz"] ? required<double>(n, "rate_hz", sensor_yaml) : 20.0;
-  if (!(cam.rate_hz > 0.0)) throw InputError(sensor_yaml, "rate_hz must be positive");
-  const auto res = requiredNumbers(n, "resolution", 2, sensor_yaml);
-  if (res[0] < 1 || res[1] < 1) throw InputError(sensor_yaml, "resolution must be positive");
-  const std::string model = n["camera_model"] ? required<std::string>(n, "camera_model", sensor_yaml) : "pinhole";
-  if (model != "pinhole") throw InputError(sensor_yaml, "unsupported camera_model '" + model + "' (only pinhole)");
-  const auto k = requiredNumbers(n, "intrinsics", 4, sensor_yaml);
-  if (!(k[0] > 0.0 && k[1] > 0.0)) throw InputError(sensor_yaml, "intrinsics: focal lengths must be positive");
-  const auto dist = parseDistortionModel(required<std::string>(n, "distortion_model", sensor_yaml), sensor_yaml);
-  const auto d = requiredNumbers(n, "distortion_coefficients", 4, sensor_yaml);
+  cam.T_B_C = readTransform(n, source);
+  cam.rate_hz = n["rate_hz"] ? required<double>(n, "rate_hz", source) : 20.0;
+  if (!(cam.rate_hz > 0.0)) throw InputError(source, "rate_hz must be positive");
+  const auto res = requiredNumbers(n, "resolution", 2, source);
+  if (res[0] < 1 || res[1] < 1) throw InputError(source, "resolution must be positive");
+  const std::string model = n["camera_model"] ? required<std::string>(n, "camera_model", source) : "pinhole";
+  if (model != "pinhole") throw InputError(source, "unsupported camera_model '" + model + "' (only pinhole)");
+  const auto k = requiredNumbers(n, "intrinsics", 4, source);
+  if (!(k[0] > 0.0 && k[1] > 0.0)) throw InputError(source, "intrinsics: focal lengths must be positive");
+  const auto dist = parseDistortionModel(required<std::string>(n, "distortion_model", source), source);
+  const auto d = requiredNumbers(n, "distortion_coefficients", 4, source);
   cam.model = CameraModel(static_cast<int>(res[0]), static_cast<int>(res[1]), Eigen::Vector4d(k[0], k[1], k[2], k[3]),
                           dist, Eigen::Vector4d(d[0], d[1], d[2], d[3]));
   return cam;
 }
 
-ImuCalibration loadImuCalibration(const std::string& sensor_yaml) {
-  const YAML::Node n = loadSensorYaml(sensor_yaml);
+ImuCalibration imuFromNode(const YAML::Node& n, const std::string& source) {
   ImuCalibration imu;
-  imu.T_B_I = readTransform(n, sensor_yaml);
+  imu.T_B_I = readTransform(n, source);
   auto positive = [&](const char* key, double& v) {
     if (!n[key]) return;  // EuRoC always has them; keep defaults otherwise
-    v = required<double>(n, key, sensor_yaml);
-    if (!(v > 0.0) || !std::isfinite(v)) throw InputError(sensor_yaml, std::string(key) + " must be positive");
+    v = required<double>(n, key, source);
+    if (!(v > 0.0) || !std::isfinite(v)) throw InputError(source, std::string(key) + " must be positive");
   };
   positive("rate_hz", imu.rate_hz);
   positive("gyroscope_noise_density", imu.gyro_noise_density);
@@ -137,15 +125,136 @@ ImuCalibration loadImuCalibration(const std::string& sensor_yaml) {
   return imu;
 }
 
+void checkSameResolution(const StereoCalibration& c, const std::string& cam1_source) {
+  if (c.cam0.model.width() != c.cam1.model.width() || c.cam0.model.height() != c.cam1.model.height())
+    throw InputError(cam1_source, "resolution differs from cam0's");
+}
+
+// Keys of one sensor map in the single-file format (EuRoC's sensor.yaml keys).
+void checkKeys(const YAML::Node& n, const std::string& source, std::initializer_list<const char*> known) {
+  for (const auto& kv : n) {
+    const std::string key = kv.first.as<std::string>();
+    bool ok = key == "sensor_type" || key == "comment";
+    for (const char* k : known) ok = ok || key == k;
+    if (!ok) throw InputError(source, "unknown key '" + key + "'");
+  }
+}
+
+YAML::Node transformNode(const Eigen::Isometry3d& T) {
+  YAML::Node t;
+  t["rows"] = 4;
+  t["cols"] = 4;
+  YAML::Node data(YAML::NodeType::Sequence);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) data.push_back(T.matrix()(r, c));
+  data.SetStyle(YAML::EmitterStyle::Flow);
+  t["data"] = data;
+  return t;
+}
+
+YAML::Node flowList(std::initializer_list<double> v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (double x : v) n.push_back(x);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+}  // namespace
+
+Eigen::Isometry3d isometryFromMatrix(const Eigen::Matrix4d& M, const std::string& source, const std::string& key) {
+  if (!M.allFinite()) throw InputError(source, "key '" + key + "' has a non-finite number");
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0.0)
+    throw InputError(source, key + " rotation part is not a rotation matrix");
+  if ((M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+    throw InputError(source, key + " last row is not [0 0 0 1]");
+  // Re-orthonormalize: files print 12 or so digits; the filter wants an exact rotation.
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = svd.matrixU() * svd.matrixV().transpose();
+  T.translation() = M.topRightCorner<3, 1>();
+  return T;
+}
+
+CameraCalibration loadCameraCalibration(const std::string& sensor_yaml, const std::string& name) {
+  return cameraFromNode(loadSensorYaml(sensor_yaml), sensor_yaml, name);
+}
+
+ImuCalibration loadImuCalibration(const std::string& sensor_yaml) {
+  return imuFromNode(loadSensorYaml(sensor_yaml), sensor_yaml);
+}
+
 StereoCalibration loadStereoCalibration(const std::string& dataset_dir) {
   const std::string mav0 = resolveMav0(dataset_dir);
   StereoCalibration c;
   c.cam0 = loadCameraCalibration(mav0 + "/cam0/sensor.yaml", "cam0");
   c.cam1 = loadCameraCalibration(mav0 + "/cam1/sensor.yaml", "cam1");
   c.imu = loadImuCalibration(mav0 + "/imu0/sensor.yaml");
-  if (c.cam0.model.width() != c.cam1.model.width() || c.cam0.model.height() != c.cam1.model.height())
-    throw InputError(mav0 + "/cam1/sensor.yaml", "resolution differs from cam0's");
+  checkSameResolution(c, mav0 + "/cam1/sensor.yaml");
   return c;
+}
+
+StereoCalibration loadCalibrationFile(const std::string& yaml_file) {
+  const YAML::Node root = loadSensorYaml(yaml_file);
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (key != "cam0" && key != "cam1" && key != "imu0")
+      throw InputError(yaml_file, "unknown key '" + key + "' (expected cam0, cam1, imu0)");
+  }
+  auto section = [&](const char* key) {
+    if (!root[key] || !root[key].IsMap()) throw InputError(yaml_file, std::string("missing map '") + key + "'");
+    return root[key];
+  };
+  const char* cam_keys[] = {
+      "T_BS", "rate_hz", "resolution", "camera_model", "intrinsics", "distortion_model", "distortion_coefficients"};
+  StereoCalibration c;
+  for (const char* cam : {"cam0", "cam1"}) {
+    const YAML::Node n = section(cam);
+    const std::string source = yaml_file + " (" + cam + ")";
+    checkKeys(n, source, {cam_keys[0], cam_keys[1], cam_keys[2], cam_keys[3], cam_keys[4], cam_keys[5], cam_keys[6]});
+    (std::string(cam) == "cam0" ? c.cam0 : c.cam1) = cameraFromNode(n, source, cam);
+  }
+  const YAML::Node imu = section("imu0");
+  checkKeys(imu, yaml_file + " (imu0)",
+            {"T_BS", "rate_hz", "gyroscope_noise_density", "gyroscope_random_walk", "accelerometer_noise_density",
+             "accelerometer_random_walk"});
+  c.imu = imuFromNode(imu, yaml_file + " (imu0)");
+  checkSameResolution(c, yaml_file + " (cam1)");
+  return c;
+}
+
+void writeCalibrationFile(const std::string& yaml_file, const StereoCalibration& calib) {
+  YAML::Node root;
+  for (const CameraCalibration* cam : {&calib.cam0, &calib.cam1}) {
+    const CameraModel& m = cam->model;
+    YAML::Node n;
+    n["T_BS"] = transformNode(cam->T_B_C);
+    n["rate_hz"] = cam->rate_hz;
+    n["resolution"] = flowList({static_cast<double>(m.width()), static_cast<double>(m.height())});
+    n["camera_model"] = "pinhole";
+    n["intrinsics"] = flowList({m.fu(), m.fv(), m.cu(), m.cv()});
+    n["distortion_model"] = toString(m.distortionModel());
+    n["distortion_coefficients"] =
+        flowList({m.distortion()(0), m.distortion()(1), m.distortion()(2), m.distortion()(3)});
+    root[cam == &calib.cam0 ? "cam0" : "cam1"] = n;
+  }
+  YAML::Node imu;
+  imu["T_BS"] = transformNode(calib.imu.T_B_I);
+  imu["rate_hz"] = calib.imu.rate_hz;
+  imu["gyroscope_noise_density"] = calib.imu.gyro_noise_density;
+  imu["gyroscope_random_walk"] = calib.imu.gyro_random_walk;
+  imu["accelerometer_noise_density"] = calib.imu.acc_noise_density;
+  imu["accelerometer_random_walk"] = calib.imu.acc_random_walk;
+  root["imu0"] = imu;
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);  // round-trips every double
+  e << root;
+  std::ofstream os(yaml_file);
+  if (!os) throw InputError(yaml_file, "cannot write calibration file");
+  os << "# lmsckf calibration (dataset/calibration.h)\n# T_BS: sensor in body frame (p_B = T_BS * p_S), row-major 4x4; "
+        "units as EuRoC's sensor.yaml\n"
+     << e.c_str() << "\n";
+  if (!os) throw InputError(yaml_file, "write failed");
 }
 
 StereoCalibration eurocDefaultCalibration() {
@@ -155,11 +264,9 @@ StereoCalibration eurocDefaultCalibration() {
   auto make = [](const std::string& name, const double(&t)[12], const Eigen::Vector4d& k, const Eigen::Vector4d& d) {
     CameraCalibration cam;
     cam.name = name;
-    Eigen::Matrix3d R;
-    R << t[0], t[1], t[2], t[4], t[5], t[6], t[8], t[9], t[10];
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    cam.T_B_C.linear() = svd.matrixU() * svd.matrixV().transpose();
-    cam.T_B_C.translation() = Eigen::Vector3d(t[3], t[7], t[11]);
+    Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+    for (int i = 0; i < 12; ++i) M(i / 4, i % 4) = t[i];
+    cam.T_B_C = isometryFromMatrix(M, "embedded EuRoC calibration", name);
     cam.rate_hz = 20.0;
     cam.model = CameraModel(752, 480, k, DistortionModel::kRadialTangential, d);
     return cam;

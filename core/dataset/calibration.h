@@ -36,12 +36,27 @@ struct StereoCalibration {
   Eigen::Isometry3d T_C1_C0() const { return cam1.T_B_C.inverse() * cam0.T_B_C; }
 };
 
+/// A 4x4 homogeneous matrix as read from a file -> an exact rigid transform
+/// (rotation re-orthonormalized). Throws InputError(source) naming `key` when
+/// the matrix is not finite, its rotation part is off by more than 1e-3 or
+/// mirrored, or the last row is not [0 0 0 1].
+Eigen::Isometry3d isometryFromMatrix(const Eigen::Matrix4d& M, const std::string& source, const std::string& key);
+
 /// Reads one camera's sensor.yaml (EuRoC format, "%YAML:1.0" header allowed).
 CameraCalibration loadCameraCalibration(const std::string& sensor_yaml, const std::string& name);
 /// Reads imu0/sensor.yaml.
 ImuCalibration loadImuCalibration(const std::string& sensor_yaml);
 /// Reads mav0/{cam0,cam1,imu0}/sensor.yaml of a EuRoC folder (dir or dir/mav0).
 StereoCalibration loadStereoCalibration(const std::string& dataset_dir);
+
+/// Reads an lmsckf calibration file: one YAML file with the maps cam0, cam1,
+/// imu0, each holding the keys of EuRoC's sensor.yaml (T_BS, resolution,
+/// intrinsics, distortion_model, distortion_coefficients, rate_hz; the IMU
+/// noise keys for imu0). Unknown keys are errors; every error names the file,
+/// the map and the key.
+StereoCalibration loadCalibrationFile(const std::string& yaml_file);
+/// Writes one (17 significant digits: loads back bit-identical).
+void writeCalibrationFile(const std::string& yaml_file, const StereoCalibration& calib);
 
 /// The real EuRoC VI-sensor calibration (cam0/cam1/imu0 of the MAV), embedded
 /// so that tools work without any file at hand.

@@ -13,6 +13,7 @@
 
 #include "common/error.h"
 #include "dataset/calibration.h"
+#include "dataset/calibration_source.h"
 
 namespace lmsckf {
 namespace detail {
@@ -324,7 +325,7 @@ std::unique_ptr<SequenceSource> openSequence(const std::string& path, const std:
   if (!fs::exists(path)) throw InputError(path, "does not exist (expected a EuRoC folder or a ROS 1 .bag file)");
   RosbagSourceOptions o;
   if (!calib_dir.empty()) {
-    const StereoCalibration c = loadStereoCalibration(calib_dir);
+    const StereoCalibration c = loadCalibration(calib_dir);
     o.expected_width = c.cam0.model.width();
     o.expected_height = c.cam0.model.height();
   }

@@ -61,7 +61,7 @@ class RosbagSource : public SequenceSource {
 };
 
 /// A bag file or a EuRoC folder, by what `path` is. For a bag, `calib_dir`
-/// (a EuRoC folder or mav0 with sensor.yaml files; "" = none) fixes the
+/// (anything dataset/calibration_source.h loads; "" = none) fixes the
 /// required image size; a folder has its own calibration, so `calib_dir` must
 /// then be empty. Throws InputError.
 std::unique_ptr<SequenceSource> openSequence(const std::string& path, const std::string& calib_dir = "");

@@ -1,0 +1,7 @@
+# Kalibr imu.yaml of the EuRoC VI-sensor IMU (ADIS16448): values of V1_01's imu0/sensor.yaml.
+accelerometer_noise_density: 2.0e-3
+accelerometer_random_walk: 3.0e-3
+gyroscope_noise_density: 1.6968e-04
+gyroscope_random_walk: 1.9393e-05
+rostopic: /imu0
+update_rate: 200.0
