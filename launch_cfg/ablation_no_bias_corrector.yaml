@@ -5,6 +5,7 @@ domain_id: 0
 transport: shm+udp
 vars:
   dataset: ${graph_dir}/../tests/data/euroc_v101_excerpt
+  calib: ""  # the replay's calibration, as in one_host.yaml (a bag needs one)
   rate: realtime
   tum: /tmp/lmsckf_graph.tum
 components:
@@ -15,17 +16,17 @@ components:
   - name: feature_tracker
     exe: lmsckf_feature_tracker
     params: params/pipeline.yaml
-    args: [--calib, "${dataset}", --no-bias]
+    args: [--no-bias]
     restart: on-failure
   - name: msckf_backend
     exe: lmsckf_msckf_backend
     params: params/pipeline.yaml
-    args: [--calib, "${dataset}", --no-bias]
+    args: [--no-bias]
   - name: odom_listener
     exe: lmsckf_odom_listener
     args: [--tum, "${tum}"]
   - name: replay
     exe: lmsckf_replay
-    args: [--dataset, "${dataset}", --rate, "${rate}", --wait-for,
+    args: [--dataset, "${dataset}", --calib, "${calib}", --rate, "${rate}", --wait-for,
            "stereo_enhancer,feature_tracker,msckf_backend,odom_listener"]
     ends_graph: true

@@ -1,12 +1,16 @@
 # Sensor side on one host, estimator on another. Run on each host:
-#   sensor host:    build/bin/lmsckf_launch launch_cfg/two_hosts.yaml --host sensor --set dataset=DIR
-#   estimator host: build/bin/lmsckf_launch launch_cfg/two_hosts.yaml --host estimator [--set calib=DIR]
+#   sensor host:    build/bin/lmsckf_launch launch_cfg/two_hosts.yaml --host sensor --set dataset=DIR|FILE.bag [--set calib=PATH]
+#   estimator host: build/bin/lmsckf_launch launch_cfg/two_hosts.yaml --host estimator
+# The estimator host needs no dataset and no calibration file: the replay
+# publishes the calibration on the graph (/cam{0,1}/camera_info, /tf_static,
+# /imu0/noise; reliable + transient local), and the gyro-bias corrector,
+# tracker and backend wait for it ("waiting for calibration").
 # (`--host sensor` = `--only replay,stereo_enhancer`; `--host estimator` =
 # `--only gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener`.)
 # Transport shm+udp: shared memory between the processes of one host, UDPv4
 # between the hosts (Fast DDS uses shared memory only towards participants of
 # its own host). Only the sensor streams (images, /imu0), the components'
-# status and the backend's frame_ack cross the link; the gyro-bias corrector
+# status, the calibration and the backend's frame_ack cross the link; the gyro-bias corrector
 # runs beside its consumers (tracker, backend), so its per-IMU-sample output
 # stays on the estimator host.
 # Discovery is multicast on the domain's standard ports (matches in
@@ -23,8 +27,9 @@ hosts:
 vars:
   dataset: ${graph_dir}/../tests/data/euroc_v101_excerpt
   rate: realtime
-  # Calibration folder (EuRoC layout, mav0/*/sensor.yaml) for bias corrector,
-  # tracker and backend; "" = the embedded EuRoC calibration.
+  # The replay's calibration: "" = the folder's own sensor.yaml files; a bag
+  # needs one (EuRoC folder, Kalibr camchain-imucam.yaml, lmsckf calibration
+  # YAML, or "euroc").
   calib: ""
   # Tracker/backend: release a frame whose IMU successor has not arrived after this.
   max_wait_ms: "200"
@@ -35,7 +40,7 @@ components:
   - name: replay
     host: sensor
     exe: lmsckf_replay
-    args: [--dataset, "${dataset}", --rate, "${rate}", --wait-for,
+    args: [--dataset, "${dataset}", --calib, "${calib}", --rate, "${rate}", --wait-for,
            "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener"]
     ends_graph: true
   - name: stereo_enhancer
@@ -47,19 +52,18 @@ components:
     host: estimator
     exe: lmsckf_gyro_bias_corrector
     params: params/pipeline.yaml
-    args: [--calib, "${calib}"]
     restart: on-failure
   - name: feature_tracker
     host: estimator
     exe: lmsckf_feature_tracker
     params: params/pipeline.yaml
-    args: [--calib, "${calib}", --max-wait-ms, "${max_wait_ms}"]
+    args: [--max-wait-ms, "${max_wait_ms}"]
     restart: on-failure
   - name: msckf_backend
     host: estimator
     exe: lmsckf_msckf_backend
     params: params/pipeline.yaml
-    args: [--calib, "${calib}", --max-wait-ms, "${max_wait_ms}"]
+    args: [--max-wait-ms, "${max_wait_ms}"]
   - name: odom_listener
     host: estimator
     exe: lmsckf_odom_listener

@@ -4,5 +4,5 @@
 file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(lmsckf_dds STATIC ${_srcs})
 target_include_directories(lmsckf_dds PUBLIC ${PROJECT_SOURCE_DIR}/components)
-target_link_libraries(lmsckf_dds PUBLIC lmsckf_idl lmsckf_common Threads::Threads PRIVATE lmsckf_warnings)
+target_link_libraries(lmsckf_dds PUBLIC lmsckf_idl lmsckf_common lmsckf_dataset Threads::Threads PRIVATE lmsckf_warnings)
 add_library(lmsckf::dds ALIAS lmsckf_dds)

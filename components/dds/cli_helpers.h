@@ -1,12 +1,11 @@
 #pragma once
-// Small helpers shared by component mains: parameters, calibration, stamps.
+// Small helpers shared by component mains: parameters, stamps.
 #include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "common/error.h"
-#include "dataset/calibration.h"
 
 namespace lmsckf::dds {
 
@@ -40,11 +39,6 @@ inline bool takeFlag(std::vector<std::string>& extra, const std::string& flag) {
 /// Throws InputError for any argument left over.
 inline void rejectUnknown(const std::vector<std::string>& extra) {
   if (!extra.empty()) throw InputError(extra.front(), "unknown argument");
-}
-
-/// `--calib DIR` (EuRoC layout with sensor.yaml files) or the embedded EuRoC calibration.
-inline StereoCalibration calibrationFrom(const std::string& dir) {
-  return dir.empty() ? eurocDefaultCalibration() : loadStereoCalibration(dir);
 }
 
 }  // namespace lmsckf::dds

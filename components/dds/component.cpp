@@ -81,6 +81,18 @@ int waitForShutdown() {
   return g_shutdown_requested ? 0 : sig;
 }
 
+bool waitUntilOrShutdown(const std::function<bool()>& done) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGUSR1);
+  const timespec poll{0, 50'000'000};
+  while (!done())
+    if (sigtimedwait(&set, nullptr, &poll) > 0) return false;
+  return true;
+}
+
 void requestShutdown() {
   g_shutdown_requested = true;
   kill(getpid(), SIGUSR1);

@@ -49,6 +49,10 @@ void blockShutdownSignals();
 /// Waits for SIGINT/SIGTERM or requestShutdown(); returns the signal (0 if requested).
 int waitForShutdown();
 void requestShutdown();
+/// Waits until `done()` holds (polled every 50 ms) or a shutdown signal /
+/// requestShutdown() arrives (consumed: returns false). For start-up waits of
+/// the main thread (e.g. for the calibration) that must stay interruptible.
+bool waitUntilOrShutdown(const std::function<bool()>& done);
 
 /// Rate over a sliding window of the last `window_s` seconds.
 class RateMeter {

@@ -24,6 +24,11 @@ inline const std::string kFeatures = "/lmsckf/features";
 inline const std::string kOdometry = "/lmsckf/odometry";
 inline const std::string kStatus = "/lmsckf/status";
 inline const std::string kFrameAck = "/lmsckf/frame_ack";
+// Calibration (transient local, dds/calibration_topics.h).
+inline const std::string kCam0Info = "/cam0/camera_info";
+inline const std::string kCam1Info = "/cam1/camera_info";
+inline const std::string kTfStatic = "/tf_static";
+inline const std::string kImuNoise = "/imu0/noise";
 }  // namespace topic
 
 /// ROS-style remaps "from:=to" (both ROS names). Unmapped names pass through.

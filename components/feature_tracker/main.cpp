@@ -7,7 +7,10 @@
 //   IMU:    /imu0 (raw; the tracker subtracts the bias it is given)
 //   bias:   /lmsckf/gyro_bias when pipeline.bias_correction (--no-bias: ignore)
 //   out:    /lmsckf/features
-// Extra flags: --calib DIR (EuRoC sensor.yaml files; default: embedded EuRoC),
+// Calibration: from the graph (/cam{0,1}/camera_info, /tf_static, /imu0/noise;
+// dds/calibration_topics.h) unless --calib PATH (a EuRoC folder, Kalibr
+// camchain-imucam.yaml, lmsckf calibration YAML or "euroc") or --imu-noise FILE.
+// Extra flags: --calib PATH, --imu-noise FILE,
 //              --max-wait-ms N (release a frame without the IMU sample at its
 //              stamp after N ms), --no-bias, --wait-next-imu (the earlier,
 //              slower release rule: wait for a sample past the frame).
@@ -15,8 +18,10 @@
 #include <iostream>
 #include <mutex>
 #include <opencv2/core/utility.hpp>
+#include <optional>
 #include <thread>
 
+#include "dds/calibration_topics.h"
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
@@ -37,7 +42,8 @@ int run(int argc, char** argv) {
   ldds::blockShutdownSignals();
   cv::setNumThreads(0);  // as lmsckf_run: one core per stage process, same arithmetic
   ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "feature_tracker");
-  const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
+  const std::string calib_path = ldds::takeOption(opt.extra, "--calib", "");
+  const std::string imu_noise_path = ldds::takeOption(opt.extra, "--imu-noise", "");
   const int max_wait_ms = std::stoi(ldds::takeOption(opt.extra, "--max-wait-ms", "200"));
   const bool no_bias = ldds::takeFlag(opt.extra, "--no-bias");
   const bool wait_next_imu = ldds::takeFlag(opt.extra, "--wait-next-imu");
@@ -50,12 +56,18 @@ int run(int argc, char** argv) {
   lmsckf::pipeline::PipelineConfig::readSwitches(root, switches);
   const bool pipeline_enhance = switches.enhance, pipeline_bias = switches.bias_correction;
   const bool use_bias = pipeline_bias && !no_bias;
-  const lmsckf::StereoCalibration calibration = ldds::calibrationFrom(calib_dir);
-  const int width = calibration.cam0.model.width(), height = calibration.cam0.model.height();
-  lmsckf::track::StereoTracker tracker(calibration, lmsckf::track::TrackerConfig::fromYaml(root.child("tracker")));
+  const auto config = lmsckf::track::TrackerConfig::fromYaml(root.child("tracker"));
 
   ldds::Participant participant(opt.dds);
   ldds::StatusReporter status(participant, opt);
+  ldds::CalibrationSubscriber calibration_in(participant, opt, status, calib_path, imu_noise_path);
+  const std::optional<lmsckf::StereoCalibration> calibration = calibration_in.wait();
+  if (!calibration) {
+    status.stop();
+    return 0;
+  }
+  const int width = calibration->cam0.model.width(), height = calibration->cam0.model.height();
+  lmsckf::track::StereoTracker tracker(*calibration, config);
   ldds::Writer<lmsckf_msgs::msg::TrackedFeatures> out(participant, opt.topic(ldds::topic::kFeatures),
                                                       opt.sensorQos(20));
 

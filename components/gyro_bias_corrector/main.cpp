@@ -3,11 +3,15 @@
 // sample (/imu0/compensated). Runs lmsckf::bias::GyroBiasCorrector (section
 // `gyro_bias` of the params file) in the listener callback: it costs
 // microseconds per sample and IMU arrives as one ordered stream.
-// Extra flag: --calib DIR (IMU noise from imu0/sensor.yaml; default: embedded EuRoC).
+// Extra flags: --calib PATH (IMU noise from a calibration file instead of the
+// graph's /imu0/noise), --imu-noise FILE (a Kalibr imu.yaml or "euroc"
+// instead of /imu0/noise); see dds/calibration_topics.h.
 #include <iostream>
 #include <mutex>
+#include <optional>
 
 #include "bias/gyro_bias_corrector.h"
+#include "dds/calibration_topics.h"
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
@@ -20,17 +24,24 @@ namespace ldds = lmsckf::dds;
 int run(int argc, char** argv) {
   ldds::blockShutdownSignals();
   ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "gyro_bias_corrector");
-  const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
+  const std::string calib_path = ldds::takeOption(opt.extra, "--calib", "");
+  const std::string imu_noise_path = ldds::takeOption(opt.extra, "--imu-noise", "");
   ldds::rejectUnknown(opt.extra);
   // The combined parameter file of lmsckf_run (launch_cfg/params/pipeline.yaml):
   // this component reads and validates its own section only.
   const lmsckf::ConfigNode root =
       opt.params_file.empty() ? lmsckf::ConfigNode() : lmsckf::ConfigNode::loadFile(opt.params_file);
-  lmsckf::bias::GyroBiasCorrector corrector(lmsckf::bias::GyroBiasConfig::fromYaml(root.child("gyro_bias")),
-                                            ldds::calibrationFrom(calib_dir).imu);
+  const auto config = lmsckf::bias::GyroBiasConfig::fromYaml(root.child("gyro_bias"));
 
   ldds::Participant participant(opt.dds);
   ldds::StatusReporter status(participant, opt);
+  ldds::CalibrationSubscriber calibration_in(participant, opt, status, calib_path, imu_noise_path);
+  const std::optional<lmsckf::StereoCalibration> calibration = calibration_in.wait();
+  if (!calibration) {
+    status.stop();
+    return 0;
+  }
+  lmsckf::bias::GyroBiasCorrector corrector(config, calibration->imu);
   ldds::Writer<lmsckf_msgs::msg::GyroBias> out_bias(participant, opt.topic(ldds::topic::kGyroBias), opt.sensorQos(400));
   ldds::Writer<sensor_msgs::msg::Imu> out_imu(participant, opt.topic(ldds::topic::kImuCompensated), opt.sensorQos(400));
   std::mutex m;

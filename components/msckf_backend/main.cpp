@@ -7,13 +7,16 @@
 //        transient-local so late planners get the latest pose),
 //        /lmsckf/odometry_imu (IMU rate, with --imu-rate),
 //        /lmsckf/frame_ack (one per processed frame: lossless replay pacing)
-// Extra flags: --calib DIR, --max-wait-ms N, --no-bias, --imu-rate,
+// Calibration: from the graph unless --calib PATH / --imu-noise FILE (see feature_tracker).
+// Extra flags: --calib PATH, --imu-noise FILE, --max-wait-ms N, --no-bias, --imu-rate,
 //              --wait-next-imu (see feature_tracker).
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "dds/calibration_topics.h"
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
@@ -31,7 +34,8 @@ namespace ldds = lmsckf::dds;
 int run(int argc, char** argv) {
   ldds::blockShutdownSignals();
   ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "msckf_backend");
-  const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
+  const std::string calib_path = ldds::takeOption(opt.extra, "--calib", "");
+  const std::string imu_noise_path = ldds::takeOption(opt.extra, "--imu-noise", "");
   const int max_wait_ms = std::stoi(ldds::takeOption(opt.extra, "--max-wait-ms", "200"));
   const bool no_bias = ldds::takeFlag(opt.extra, "--no-bias");
   const bool wait_next_imu = ldds::takeFlag(opt.extra, "--wait-next-imu");
@@ -45,11 +49,17 @@ int run(int argc, char** argv) {
   lmsckf::pipeline::PipelineConfig::readSwitches(root, switches);
   const bool pipeline_bias = switches.bias_correction;
   const bool use_bias = pipeline_bias && !no_bias;
-  lmsckf::msckf::Estimator estimator(ldds::calibrationFrom(calib_dir),
-                                     lmsckf::msckf::MsckfConfig::fromYaml(root.child("msckf")));
+  const auto config = lmsckf::msckf::MsckfConfig::fromYaml(root.child("msckf"));
 
   ldds::Participant participant(opt.dds);
   ldds::StatusReporter status(participant, opt);
+  ldds::CalibrationSubscriber calibration_in(participant, opt, status, calib_path, imu_noise_path);
+  const std::optional<lmsckf::StereoCalibration> calibration = calibration_in.wait();
+  if (!calibration) {
+    status.stop();
+    return 0;
+  }
+  lmsckf::msckf::Estimator estimator(*calibration, config);
   ldds::Writer<nav_msgs::msg::Odometry> out_odom(participant, opt.topic(ldds::topic::kOdometry),
                                                  ldds::StreamQos::estimate(10));
   std::unique_ptr<ldds::Writer<nav_msgs::msg::Odometry>> out_odom_imu;

@@ -5,9 +5,9 @@
 if(NOT LMSCKF_BUILD_DDS)
   return()
 endif()
-lmsckf_gtest(NAME test_graph SOURCES test_graph.cpp test_graph_netns.cpp DEPS lmsckf_dds TIMEOUT 240 LABELS graph)
+lmsckf_gtest(NAME test_graph SOURCES test_graph.cpp test_graph_netns.cpp test_graph_calibration.cpp DEPS lmsckf_dds TIMEOUT 240 LABELS graph)
 foreach(_t lmsckf_stereo_enhancer lmsckf_feature_tracker lmsckf_gyro_bias_corrector lmsckf_msckf_backend
-           lmsckf_replay lmsckf_odom_listener lmsckf_run lmsckf_synth_tool lmsckf_launch)
+           lmsckf_replay lmsckf_odom_listener lmsckf_run lmsckf_synth_tool lmsckf_launch lmsckf_folder_to_bag)
   if(TARGET ${_t})
     add_dependencies(test_graph ${_t})
   endif()

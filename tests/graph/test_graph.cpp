@@ -57,11 +57,7 @@ class Graph : public ::testing::Test {
   }
   void startComponents() {
     for (const char* c : {"stereo_enhancer", "gyro_bias_corrector", "feature_tracker", "msckf_backend"}) {
-      std::vector<std::string> args = common(c);
-      if (std::string(c) != "stereo_enhancer") {
-        args.push_back("--calib");
-        args.push_back(clip_);
-      }
+      std::vector<std::string> args = common(c);  // calibration: from the replay, on the graph
       // Releases the last frame (no IMU after it) well before the replay's 5 s ack timeout;
       // mid-stream, lossless pacing never relies on it (the next IMU sample is already published).
       if (std::string(c) == "feature_tracker" || std::string(c) == "msckf_backend") {

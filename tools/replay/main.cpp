@@ -1,8 +1,11 @@
 // lmsckf_replay: publishes a EuRoC-layout folder or a ROS 1 bag as EuRoC
 // ships it (/cam0/image_raw, /cam1/image_raw, /imu0) on ROS 2-style topics
-// (rt/cam0/image_raw, rt/cam1/image_raw, rt/imu0; rename with --remap).
+// (rt/cam0/image_raw, rt/cam1/image_raw, rt/imu0; rename with --remap), and
+// its calibration once, transient local, as a camera driver and
+// static_transform_publisher would (/cam0/camera_info, /cam1/camera_info,
+// /tf_static, /imu0/noise: dds/calibration_topics.h).
 //
-//   lmsckf_replay --dataset DIR|FILE.bag [--calib DIR] [--rate realtime|lossless|<k>x] [--start S]
+//   lmsckf_replay --dataset DIR|FILE.bag [--calib PATH] [--rate realtime|lossless|<k>x] [--start S]
 //                 [--duration S] [--loop N] [--wait-for NAMES] [--ack-timeout-ms N]
 //                 [--no-progress] [common DDS flags: --domain --transport --remap ...]
 //
@@ -17,15 +20,18 @@
 // (comma-separated; lossless default: msckf_backend) report "ready" on
 // /lmsckf/status, i.e. their whole data path is matched.
 // A missing right image is sent as a 0x0 mono8 image (see dds/stereo_pairer.h).
-// A bag is checked whole before anything is published (dataset_bag/rosbag_source.h);
-// --calib (a EuRoC folder or mav0 with sensor.yaml files) makes it check the
-// image size against that calibration, else all images must share one size.
+// A bag is checked whole before anything is published (dataset_bag/rosbag_source.h).
+// A folder has its calibration (sensor.yaml files); a bag carries none, so it
+// needs --calib (a EuRoC folder, a Kalibr camchain-imucam.yaml + imu.yaml, an
+// lmsckf calibration YAML or "euroc": dataset/calibration_source.h), and its
+// image size is checked against that calibration.
 // The replay's own status carries the pacing clock (clock_t0_ns,
 // clock_wall0_ns, speed) so lmsckf_odom_listener can measure latency from
 // the scheduled image publication.
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -33,8 +39,10 @@
 #include <sstream>
 #include <thread>
 
+#include "dataset/calibration_source.h"
 #include "dataset/sequence_source.h"
 #include "dataset_bag/rosbag_source.h"
+#include "dds/calibration_topics.h"
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
@@ -91,7 +99,14 @@ int run(int argc, char** argv) {
   }
   if (lossless) opt.best_effort = false;
 
+  const bool is_folder = std::filesystem::is_directory(dataset_dir);
+  if (!is_folder && std::filesystem::exists(dataset_dir) && calib_dir.empty())
+    throw lmsckf::InputError(dataset_dir,
+                             "a bag carries no calibration: pass --calib (a EuRoC folder, a Kalibr "
+                             "camchain-imucam.yaml, an lmsckf calibration YAML, or 'euroc')");
   const std::unique_ptr<lmsckf::SequenceSource> source = lmsckf::openSequence(dataset_dir, calib_dir);
+  const lmsckf::StereoCalibration calibration =
+      is_folder ? lmsckf::loadStereoCalibration(dataset_dir) : lmsckf::loadCalibration(calib_dir);
   for (const auto& w : source->warnings()) std::cerr << "replay: warning: " << w << "\n";
   const std::vector<int64_t>& frame_stamps_ns = source->frameStamps();
   if (frame_stamps_ns.empty()) throw lmsckf::InputError(dataset_dir, "no stereo frames");
@@ -106,6 +121,9 @@ int run(int argc, char** argv) {
   ldds::Writer<sensor_msgs::msg::Image> cam1(participant, opt.topic(ldds::topic::kCam1Raw), opt.sensorQos(4));
   ldds::Writer<sensor_msgs::msg::Imu> imu(participant, opt.topic(ldds::topic::kImu), opt.sensorQos(400));
   ldds::StatusReporter status(participant, opt);
+  // Before waiting for the graph: the components become ready only once they have it.
+  ldds::CalibrationPublisher calibration_out(participant, opt);
+  calibration_out.publish(calibration, first_ns);
 
   std::mutex m;
   std::condition_variable cv;
@@ -134,7 +152,9 @@ int run(int argc, char** argv) {
     const bool ok = cv.wait_for(lock, std::chrono::seconds(60), [&] {
       for (const auto& n : wait_for) {
         const auto it = states.find(n);
-        if (it == states.end() || it->second == "waiting" || it->second == "starting" || it->second == "stopped")
+        // "waiting", "waiting for calibration", "starting", "stopped": not ready.
+        if (it == states.end() || it->second.rfind("waiting", 0) == 0 || it->second == "starting" ||
+            it->second == "stopped")
           return false;
       }
       return true;
