@@ -135,6 +135,10 @@ Received replayAndReceive(const std::string& dataset, const std::string& log) {
                                    "--no-progress",
                                    "--duration",
                                    "0.3"};
+  if (fs::path(dataset).extension() == ".bag") {  // a bag carries no calibration
+    args.push_back("--calib");
+    args.push_back(excerpt());
+  }
   for (const std::string& t : {topic::kCam0Raw, topic::kCam1Raw, topic::kImu, topic::kFrameAck}) {
     args.push_back("--remap");
     args.push_back(t + ":=" + ownTopic(t));
@@ -214,16 +218,21 @@ TEST(ReplayBag, WindowLoopAndErrorsBehaveAsForTheFolder) {
   const std::string common = " --rate 20x --no-progress --transport shm --domain " + std::to_string(domainId()) +
                              " --start 0.05 --duration 0.11";
   const test::ToolRun f = test::runTool("lmsckf_replay", "--dataset " + excerpt() + common + " --loop 2");
-  const test::ToolRun g = test::runTool("lmsckf_replay", "--dataset " + bag + common + " --loop 2");
+  const test::ToolRun g =
+      test::runTool("lmsckf_replay", "--dataset " + bag + " --calib " + excerpt() + common + " --loop 2");
   ASSERT_EQ(f.rc, 0) << f.out;
   ASSERT_EQ(g.rc, 0) << g.out;
   // Frames at +50, +100, +150 ms and the 23 IMU samples of +50..+160 ms, twice.
   EXPECT_EQ(summaryCounts(f.out), (std::pair<long, long>{6, 46})) << f.out;
   EXPECT_EQ(summaryCounts(g.out), summaryCounts(f.out)) << g.out;
 
+  // A bag without a calibration: a clear error.
+  const test::ToolRun no_calib = test::runTool("lmsckf_replay", "--dataset " + bag + common);
+  EXPECT_EQ(no_calib.rc, 1) << no_calib.out;
+  EXPECT_NE(no_calib.out.find(bag + ": a bag carries no calibration: pass --calib"), std::string::npos) << no_calib.out;
   // A bad bag: a clear error, exit 1, nothing published.
   fs::resize_file(bag, fs::file_size(bag) / 2);
-  const test::ToolRun bad = test::runTool("lmsckf_replay", "--dataset " + bag + common);
+  const test::ToolRun bad = test::runTool("lmsckf_replay", "--dataset " + bag + " --calib euroc" + common);
   EXPECT_EQ(bad.rc, 1) << bad.out;
   EXPECT_NE(bad.out.find("replay: " + bag + ": "), std::string::npos) << bad.out;
   const test::ToolRun calib = test::runTool("lmsckf_replay", "--dataset " + excerpt() + " --calib " + excerpt());
