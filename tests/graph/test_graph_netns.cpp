@@ -199,9 +199,9 @@ long long fileNumber(const std::string& file) {
 class GraphTwoHosts : public ::testing::Test {
  protected:
   void SetUp() override {
-    for (const char* exe :
-         {"lmsckf_launch", "lmsckf_stereo_enhancer", "lmsckf_feature_tracker", "lmsckf_gyro_bias_corrector",
-          "lmsckf_msckf_backend", "lmsckf_replay", "lmsckf_odom_listener", "lmsckf_run", "lmsckf_synth"})
+    for (const char* exe : {"lmsckf_launch", "lmsckf_folder_to_bag", "lmsckf_stereo_enhancer", "lmsckf_feature_tracker",
+                            "lmsckf_gyro_bias_corrector", "lmsckf_msckf_backend", "lmsckf_replay",
+                            "lmsckf_odom_listener", "lmsckf_run", "lmsckf_synth"})
       if (!fs::exists(kBin + "/" + exe)) GTEST_SKIP() << exe << " not built";
     if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns and mount (euid " << geteuid() << ")";
     dir_ = fs::temp_directory_path() / ("lmsckf_graph_netns_" + std::to_string(getpid()));
@@ -244,11 +244,17 @@ TEST_F(GraphTwoHosts, LosslessReplayAcrossNamespacesOverUdpReproducesLmsckfRun) 
   ASSERT_GE(rx_before, 0);
   const auto t0 = std::chrono::steady_clock::now();
   const std::string got = (dir_ / "graph.tum").string();
+  // The sensor side replays the clip as a bag (calibration from the clip's folder); the
+  // estimator side is given no dataset and no calibration: it takes it from the graph.
+  const std::string bag = (dir_ / "clip.bag").string();
+  ASSERT_EQ(
+      runCommand({kBin + "/lmsckf_folder_to_bag", "--dataset", clip_, "--out", bag}, (dir_ / "to_bag.log").string()), 0)
+      << slurp((dir_ / "to_bag.log").string());
   sides_.push_back(startSide(net_->estimator(), "estimator",
-                             {"calib=" + clip_, "tum=" + got, "count=" + std::to_string(expected.size()),
+                             {"tum=" + got, "count=" + std::to_string(expected.size()),
                               // as test_graph.cpp: the last frame is released long before the replay's ack timeout
                               "max_wait_ms=1000"}));
-  sides_.push_back(startSide(net_->sensor(), "sensor", {"dataset=" + clip_, "rate=lossless"}));
+  sides_.push_back(startSide(net_->sensor(), "sensor", {"dataset=" + bag, "calib=" + clip_, "rate=lossless"}));
   const std::string sensor_log = (dir_ / "sensor.log").string(), estimator_log = (dir_ / "estimator.log").string();
   // The sensor side ends when the replay has had every frame acknowledged; the
   // estimator side when the listener has all poses.
