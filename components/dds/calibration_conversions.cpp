@@ -9,10 +9,7 @@ namespace lmsckf::dds {
 
 sensor_msgs::msg::CameraInfo toCameraInfoMsg(const CameraInfo& c, int64_t t_ns) {
   sensor_msgs::msg::CameraInfo m;
-  std_msgs::msg::Header h;
-  h.stamp(toTimeMsg(t_ns));
-  h.frame_id(c.frame_id);
-  m.header(h);
+  m.header(toHeaderMsg(t_ns, c.frame_id));
   m.height(c.height);
   m.width(c.width);
   m.distortion_model(c.distortion_model);
@@ -42,10 +39,7 @@ tf2_msgs::msg::TFMessage toTfMessage(const std::vector<FrameTransform>& transfor
   tf2_msgs::msg::TFMessage msg;
   for (const FrameTransform& t : transforms) {
     geometry_msgs::msg::TransformStamped ts;
-    std_msgs::msg::Header h;
-    h.stamp(toTimeMsg(t_ns));
-    h.frame_id(t.parent);
-    ts.header(h);
+    ts.header(toHeaderMsg(t_ns, t.parent));
     ts.child_frame_id(t.child);
     const Eigen::Vector3d p = t.T_parent_child.translation();
     const Eigen::Quaterniond q_hamilton(t.T_parent_child.linear());
@@ -89,10 +83,7 @@ std::vector<FrameTransform> fromTfMessage(const tf2_msgs::msg::TFMessage& msg, c
 
 lmsckf_msgs::msg::ImuNoise toImuNoiseMsg(const ImuCalibration& imu, const std::string& frame_id, int64_t t_ns) {
   lmsckf_msgs::msg::ImuNoise m;
-  std_msgs::msg::Header h;
-  h.stamp(toTimeMsg(t_ns));
-  h.frame_id(frame_id);
-  m.header(h);
+  m.header(toHeaderMsg(t_ns, frame_id));
   m.rate_hz(imu.rate_hz);
   m.gyroscope_noise_density(imu.gyro_noise_density);
   m.gyroscope_random_walk(imu.gyro_random_walk);

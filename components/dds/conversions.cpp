@@ -29,14 +29,14 @@ Eigen::Vector3d vec3(const geometry_msgs::msg::Vector3& m, const std::string& so
   return Eigen::Vector3d(m.x(), m.y(), m.z());
 }
 
-std_msgs::msg::Header header(int64_t t_ns, const std::string& frame_id) {
+}  // namespace
+
+std_msgs::msg::Header toHeaderMsg(int64_t t_ns, const std::string& frame_id) {
   std_msgs::msg::Header h;
   h.stamp(toTimeMsg(t_ns));
   h.frame_id(frame_id);
   return h;
 }
-
-}  // namespace
 
 builtin_interfaces::msg::Time toTimeMsg(int64_t t_ns) {
   // Floor division so that nanosec stays in [0, 1e9) for negative stamps.
@@ -63,7 +63,7 @@ int64_t fromTimeMsg(const builtin_interfaces::msg::Time& t, const std::string& s
 void toImageMsg(const cv::Mat& img, int64_t t_ns, const std::string& frame_id, sensor_msgs::msg::Image& out) {
   if (img.empty()) throw InputError("image " + frame_id, "empty image");
   if (img.type() != CV_8UC1) throw InputError("image " + frame_id, "only mono8 (CV_8UC1) images are supported");
-  out.header(header(t_ns, frame_id));
+  out.header(toHeaderMsg(t_ns, frame_id));
   out.height(static_cast<uint32_t>(img.rows));
   out.width(static_cast<uint32_t>(img.cols));
   out.encoding(kMono8);
@@ -87,7 +87,7 @@ sensor_msgs::msg::Image toImageMsg(const cv::Mat& mono8, int64_t t_ns, const std
 
 sensor_msgs::msg::Image emptyImageMsg(int64_t t_ns, const std::string& frame_id) {
   sensor_msgs::msg::Image m;
-  m.header(header(t_ns, frame_id));
+  m.header(toHeaderMsg(t_ns, frame_id));
   m.encoding(kMono8);
   return m;
 }
@@ -123,7 +123,7 @@ cv::Mat fromImageMsg(const sensor_msgs::msg::Image& msg, const std::string& sour
 
 sensor_msgs::msg::Imu toImuMsg(const ImuSample& s, const std::string& frame_id) {
   sensor_msgs::msg::Imu m;
-  m.header(header(s.t_ns, frame_id));
+  m.header(toHeaderMsg(s.t_ns, frame_id));
   geometry_msgs::msg::Quaternion q;
   q.x(0.0);
   q.y(0.0);
@@ -150,7 +150,7 @@ ImuSample fromImuMsg(const sensor_msgs::msg::Imu& msg, const std::string& source
 
 lmsckf_msgs::msg::TrackedFeatures toFeaturesMsg(const FeatureFrame& f, const std::string& frame_id) {
   lmsckf_msgs::msg::TrackedFeatures m;
-  m.header(header(f.t_ns, frame_id));
+  m.header(toHeaderMsg(f.t_ns, frame_id));
   m.features().resize(f.features.size());
   for (size_t i = 0; i < f.features.size(); ++i) {
     const FeatureObservation& o = f.features[i];
@@ -200,7 +200,7 @@ FeatureFrame fromFeaturesMsg(const lmsckf_msgs::msg::TrackedFeatures& msg, const
 
 lmsckf_msgs::msg::GyroBias toGyroBiasMsg(const GyroBiasEstimate& b, const std::string& frame_id) {
   lmsckf_msgs::msg::GyroBias m;
-  m.header(header(b.t_ns, frame_id));
+  m.header(toHeaderMsg(b.t_ns, frame_id));
   m.bias(vec3(b.bias_radps));
   std::array<double, 9> c{};
   for (int r = 0; r < 3; ++r)
@@ -227,7 +227,7 @@ GyroBiasEstimate fromGyroBiasMsg(const lmsckf_msgs::msg::GyroBias& msg, const st
 nav_msgs::msg::Odometry toOdometryMsg(const OdometryEstimate& o, const std::string& world_frame,
                                       const std::string& body_frame) {
   nav_msgs::msg::Odometry m;
-  m.header(header(o.t_ns, world_frame));
+  m.header(toHeaderMsg(o.t_ns, world_frame));
   m.child_frame_id(body_frame);
   geometry_msgs::msg::Point p;
   p.x(o.p_W_B.x());

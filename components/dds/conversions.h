@@ -22,6 +22,9 @@ builtin_interfaces::msg::Time toTimeMsg(int64_t t_ns);
 /// Throws InputError(source) when nanosec >= 1e9.
 int64_t fromTimeMsg(const builtin_interfaces::msg::Time& t, const std::string& source = "time");
 
+/// {stamp, frame_id}. Throws as toTimeMsg.
+std_msgs::msg::Header toHeaderMsg(int64_t t_ns, const std::string& frame_id);
+
 /// mono8 (CV_8UC1) only, for now: the EuRoC cameras are monochrome and every
 /// core stage works on mono8; other encodings are rejected, not converted.
 inline const std::string kMono8 = "mono8";

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "dataset/yaml_file.h"
 
 namespace lmsckf {
 namespace {
@@ -152,13 +153,6 @@ YAML::Node transformNode(const Eigen::Isometry3d& T) {
   return t;
 }
 
-YAML::Node flowList(std::initializer_list<double> v) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  for (double x : v) n.push_back(x);
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
-}
-
 }  // namespace
 
 Eigen::Isometry3d isometryFromMatrix(const Eigen::Matrix4d& M, const std::string& source, const std::string& key) {
@@ -230,12 +224,12 @@ void writeCalibrationFile(const std::string& yaml_file, const StereoCalibration&
     YAML::Node n;
     n["T_BS"] = transformNode(cam->T_B_C);
     n["rate_hz"] = cam->rate_hz;
-    n["resolution"] = flowList({static_cast<double>(m.width()), static_cast<double>(m.height())});
+    n["resolution"] = flowSequence({static_cast<double>(m.width()), static_cast<double>(m.height())});
     n["camera_model"] = "pinhole";
-    n["intrinsics"] = flowList({m.fu(), m.fv(), m.cu(), m.cv()});
+    n["intrinsics"] = flowSequence({m.fu(), m.fv(), m.cu(), m.cv()});
     n["distortion_model"] = toString(m.distortionModel());
     n["distortion_coefficients"] =
-        flowList({m.distortion()(0), m.distortion()(1), m.distortion()(2), m.distortion()(3)});
+        flowSequence({m.distortion()(0), m.distortion()(1), m.distortion()(2), m.distortion()(3)});
     root[cam == &calib.cam0 ? "cam0" : "cam1"] = n;
   }
   YAML::Node imu;
@@ -246,15 +240,10 @@ void writeCalibrationFile(const std::string& yaml_file, const StereoCalibration&
   imu["accelerometer_noise_density"] = calib.imu.acc_noise_density;
   imu["accelerometer_random_walk"] = calib.imu.acc_random_walk;
   root["imu0"] = imu;
-  YAML::Emitter e;
-  e.SetDoublePrecision(17);  // round-trips every double
-  e << root;
-  std::ofstream os(yaml_file);
-  if (!os) throw InputError(yaml_file, "cannot write calibration file");
-  os << "# lmsckf calibration (dataset/calibration.h)\n# T_BS: sensor in body frame (p_B = T_BS * p_S), row-major 4x4; "
-        "units as EuRoC's sensor.yaml\n"
-     << e.c_str() << "\n";
-  if (!os) throw InputError(yaml_file, "write failed");
+  writeYamlFile(
+      yaml_file, root,
+      "# lmsckf calibration (dataset/calibration.h)\n# T_BS: sensor in body frame (p_B = T_BS * p_S), row-major "
+      "4x4; units as EuRoC's sensor.yaml\n");
 }
 
 StereoCalibration eurocDefaultCalibration() {

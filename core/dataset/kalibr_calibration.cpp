@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "common/error.h"
+#include "dataset/yaml_file.h"
 
 namespace lmsckf {
 namespace {
@@ -122,23 +123,6 @@ YAML::Node rowsNode(const Eigen::Isometry3d& T) {
   return rows;
 }
 
-YAML::Node flow(std::initializer_list<double> v) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  for (double x : v) n.push_back(x);
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
-}
-
-void writeYaml(const std::string& file, const YAML::Node& root) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(17);
-  e << root;
-  std::ofstream os(file);
-  if (!os) throw InputError(file, "cannot write calibration file");
-  os << e.c_str() << "\n";
-  if (!os) throw InputError(file, "write failed");
-}
-
 }  // namespace
 
 bool isKalibrCamchain(const std::string& yaml_file) {
@@ -222,15 +206,15 @@ void writeKalibrCalibration(const std::string& camchain_yaml, const std::string&
     n["T_cam_imu"] = rowsNode(i == 0 ? calib.T_C0_I() : calib.T_C1_I());
     if (i == 1) n["T_cn_cnm1"] = rowsNode(calib.T_C1_C0());
     n["camera_model"] = "pinhole";
-    n["distortion_coeffs"] = flow({m.distortion()(0), m.distortion()(1), m.distortion()(2), m.distortion()(3)});
+    n["distortion_coeffs"] = flowSequence({m.distortion()(0), m.distortion()(1), m.distortion()(2), m.distortion()(3)});
     n["distortion_model"] = m.distortionModel() == DistortionModel::kRadialTangential ? "radtan" : "equidistant";
-    n["intrinsics"] = flow({m.fu(), m.fv(), m.cu(), m.cv()});
-    n["resolution"] = flow({static_cast<double>(m.width()), static_cast<double>(m.height())});
+    n["intrinsics"] = flowSequence({m.fu(), m.fv(), m.cu(), m.cv()});
+    n["resolution"] = flowSequence({static_cast<double>(m.width()), static_cast<double>(m.height())});
     n["rostopic"] = "/" + cam.name + "/image_raw";
     n["timeshift_cam_imu"] = 0.0;
     chain[i == 0 ? "cam0" : "cam1"] = n;
   }
-  writeYaml(camchain_yaml, chain);
+  writeYamlFile(camchain_yaml, chain);
   YAML::Node imu;
   imu["accelerometer_noise_density"] = calib.imu.acc_noise_density;
   imu["accelerometer_random_walk"] = calib.imu.acc_random_walk;
@@ -238,7 +222,7 @@ void writeKalibrCalibration(const std::string& camchain_yaml, const std::string&
   imu["gyroscope_random_walk"] = calib.imu.gyro_random_walk;
   imu["rostopic"] = "/imu0";
   imu["update_rate"] = calib.imu.rate_hz;
-  writeYaml(imu_yaml, imu);
+  writeYamlFile(imu_yaml, imu);
 }
 
 }  // namespace lmsckf
