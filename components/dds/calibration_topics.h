@@ -7,6 +7,7 @@
 // component that starts after the publisher still receives them. Frames and
 // the transport-free assembly: dataset/calibration_assembler.h.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
