@@ -3,8 +3,8 @@
 # same keystore to both hosts (each host needs only the enclaves of its own
 # components, the public/ CA certificates and enclaves/governance.p7s; never
 # private/). Run on each host:
-#   sensor host:    build/bin/lmsckf_launch launch_cfg/two_hosts_secure.yaml --host sensor --set dataset=DIR
-#   estimator host: build/bin/lmsckf_launch launch_cfg/two_hosts_secure.yaml --host estimator [--set calib=DIR]
+#   sensor host:    build/bin/lmsckf_launch launch_cfg/two_hosts_secure.yaml --host sensor --set dataset=DIR [--set calib=PATH]
+#   estimator host: build/bin/lmsckf_launch launch_cfg/two_hosts_secure.yaml --host estimator
 base: two_hosts.yaml
 vars:
   keystore: /tmp/lmsckf_keystore

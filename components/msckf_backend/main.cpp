@@ -17,13 +17,16 @@
 // window dropped, covariance re-opened: it continues); one longer than
 // --imu-gap-reinit-s (2.0) starts a new Estimator (a new world frame, as after
 // a restart). Counted in the status (imu_gap_resets, imu_gap_reinits).
-// Extra flags: --calib DIR, --max-wait-ms N, --no-bias, --imu-rate,
+// Calibration: from the graph unless --calib PATH / --imu-noise FILE (see feature_tracker).
+// Extra flags: --calib PATH, --imu-noise FILE, --max-wait-ms N, --no-bias, --imu-rate,
 //              --wait-next-imu (see feature_tracker), --imu-gap-reset-s S, --imu-gap-reinit-s S.
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "dds/calibration_topics.h"
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
@@ -42,7 +45,8 @@ namespace ldds = lmsckf::dds;
 int run(int argc, char** argv) {
   ldds::blockShutdownSignals();
   ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "msckf_backend");
-  const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
+  const std::string calib_path = ldds::takeOption(opt.extra, "--calib", "");
+  const std::string imu_noise_path = ldds::takeOption(opt.extra, "--imu-noise", "");
   const int max_wait_ms = std::stoi(ldds::takeOption(opt.extra, "--max-wait-ms", "200"));
   const bool no_bias = ldds::takeFlag(opt.extra, "--no-bias");
   const bool wait_next_imu = ldds::takeFlag(opt.extra, "--wait-next-imu");
@@ -60,13 +64,18 @@ int run(int argc, char** argv) {
   lmsckf::pipeline::PipelineConfig::readSwitches(root, switches);
   const bool pipeline_bias = switches.bias_correction;
   const bool use_bias = pipeline_bias && !no_bias;
-  const lmsckf::StereoCalibration calibration = ldds::calibrationFrom(calib_dir);
   const lmsckf::msckf::MsckfConfig msckf_config = lmsckf::msckf::MsckfConfig::fromYaml(root.child("msckf"));
-  // Replaced by a new one (the normal initialization path) after a long IMU gap.
-  auto estimator_ptr = std::make_unique<lmsckf::msckf::Estimator>(calibration, msckf_config);
 
   ldds::Participant participant(opt.dds);
   ldds::StatusReporter status(participant, opt);
+  ldds::CalibrationSubscriber calibration_in(participant, opt, status, calib_path, imu_noise_path);
+  const std::optional<lmsckf::StereoCalibration> calibration = calibration_in.wait();
+  if (!calibration) {
+    status.stop();
+    return 0;
+  }
+  // Replaced by a new one (the normal initialization path) after a long IMU gap.
+  auto estimator_ptr = std::make_unique<lmsckf::msckf::Estimator>(*calibration, msckf_config);
   ldds::Writer<nav_msgs::msg::Odometry> out_odom(participant, opt.topic(ldds::topic::kOdometry),
                                                  ldds::StreamQos::estimate(10));
   std::unique_ptr<ldds::Writer<nav_msgs::msg::Odometry>> out_odom_imu;
@@ -133,7 +142,7 @@ int run(int argc, char** argv) {
           ++gap_reinits;
           divergences_before += estimator_ptr->status().divergences;
           resets_before += estimator_ptr->status().resets;
-          estimator_ptr = std::make_unique<lmsckf::msckf::Estimator>(calibration, msckf_config);
+          estimator_ptr = std::make_unique<lmsckf::msckf::Estimator>(*calibration, msckf_config);
           world.update(false);
           std::cerr << "msckf_backend: IMU gap of " << gap_s << " s at t_ns=" << ev.imu.t_ns
                     << ": initializing again (a new world frame)\n";
