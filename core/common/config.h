@@ -18,29 +18,38 @@
 
 namespace lmsckf {
 
+/// One YAML map with its origin (file, dotted key path) for error messages, and the set of keys read from it so
+/// that finish() can reject the others. Copies share that set; child() starts its own. Cheap to copy (yaml-cpp
+/// nodes are reference-counted); not thread-safe. Every error is a ConfigError naming the file and, where there is one,
+/// the key.
 class ConfigNode {
  public:
   /// An empty map (every key absent: all defaults).
   ConfigNode();
+  /// `node` as read from `source` (file name for messages) at the dotted key `path` ("" at the top level).
   ConfigNode(YAML::Node node, std::string source, std::string path);
 
-  /// Loads a YAML file; throws ConfigError naming the file on I/O or syntax errors.
+  /// Loads a YAML file; throws ConfigError naming the file on I/O or syntax errors or a top level that is not a
+  /// map (an empty file is an empty map).
   static ConfigNode loadFile(const std::string& file);
-  /// Parses YAML text (tests, embedded defaults).
+  /// Parses YAML text (tests, embedded defaults); `source` names it in errors. Throws ConfigError on a syntax
+  /// error or a top level that is not a map (an empty text is an empty map).
   static ConfigNode parse(const std::string& yaml_text, const std::string& source = "<string>");
 
   bool has(const std::string& key) const;
-  /// A sub-map; absent keys give an empty map (all defaults).
+  /// A sub-map, marked as read here; absent keys give an empty map (all defaults); a value that is not a map
+  /// throws ConfigError.
   ConfigNode child(const std::string& key) const;
 
-  /// Reads `key` into `value` if present (keeps the default otherwise).
+  /// Reads `key` into `value` if present (keeps the default otherwise) and marks it read. Throws ConfigError if
+  /// the value does not convert to T or, for floating-point T, is NaN.
   template <typename T>
   void read(const std::string& key, T& value) const;
-  /// Reads a required key.
+  /// Reads a required key; throws ConfigError if it is absent.
   template <typename T>
   T require(const std::string& key) const;
 
-  /// Range checks; the message names the key and the allowed range.
+  /// read() then checks lo <= value <= hi (also on the default); the message names the key and the range.
   template <typename T>
   void readInRange(const std::string& key, T& value, T lo, T hi) const {
     read(key, value);
@@ -56,9 +65,13 @@ class ConfigNode {
   /// Throws ConfigError for every key of this map that no read() asked for.
   void finish() const;
 
+  /// Throws ConfigError "source: path.key: what".
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  /// The dotted path of `key` below the top level ("a.b.key").
   std::string keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  /// File name (or "<string>", "<defaults>") used in messages.
   const std::string& source() const { return source_; }
+  /// The underlying node, for readers of structured values (lists, matrices); reads through it are not recorded.
   const YAML::Node& raw() const { return node_; }
 
  private:

@@ -41,8 +41,10 @@ inline const char* toString(InputFault f) {
 /// Malformed or missing input: a file, a CSV row, an image, a message.
 class InputError : public std::runtime_error {
  public:
+  /// what() is "source: what"; `source` names the file, topic or stream.
   InputError(const std::string& source, const std::string& what, InputFault fault = InputFault::kUnspecified)
       : std::runtime_error(source + ": " + what), source_(source), fault_(fault) {}
+  /// As above with a 1-based line number: "source:line: what".
   InputError(const std::string& source, long line, const std::string& what, InputFault fault = InputFault::kUnspecified)
       : std::runtime_error(source + ":" + std::to_string(line) + ": " + what), source_(source), fault_(fault) {}
   const std::string& source() const { return source_; }

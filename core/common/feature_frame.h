@@ -18,9 +18,10 @@ struct FeatureObservation {
   Eigen::Vector2d uv1_px = Eigen::Vector2d::Zero();    ///< cam1, pixels
 };
 
+/// The tracker's output for one stereo frame: every track seen in it.
 struct FeatureFrame {
-  int64_t t_ns = 0;  ///< stamp of the stereo images
-  std::vector<FeatureObservation> features;
+  int64_t t_ns = 0;                          ///< stamp of the stereo images (cam0), ns
+  std::vector<FeatureObservation> features;  ///< one per track seen in this frame
 };
 
 }  // namespace lmsckf

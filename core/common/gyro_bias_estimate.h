@@ -5,9 +5,10 @@
 
 namespace lmsckf {
 
+/// The corrector's gyro bias at one time. Consumers subtract bias_radps from the raw gyro reading.
 struct GyroBiasEstimate {
-  int64_t t_ns = 0;
-  Eigen::Vector3d bias_radps = Eigen::Vector3d::Zero();                    ///< in the IMU frame
+  int64_t t_ns = 0;                                      ///< time of the last IMU sample the estimate includes, ns
+  Eigen::Vector3d bias_radps = Eigen::Vector3d::Zero();  ///< in the IMU frame
   Eigen::Matrix3d covariance_radps2 = Eigen::Matrix3d::Identity() * 1e-2;  ///< (rad/s)^2
   bool valid = false;                                                      ///< converged well enough to be used
 };

@@ -16,6 +16,7 @@ namespace lmsckf {
 /// a and b share a stamp).
 ImuSample interpolateImu(const ImuSample& a, const ImuSample& b, int64_t t_ns);
 
+/// Owns its samples (copies); not thread-safe. Indices and iterators are invalidated by add() and the removals.
 class ImuBuffer {
  public:
   using const_iterator = std::deque<ImuSample>::const_iterator;
@@ -29,6 +30,7 @@ class ImuBuffer {
 
   std::size_t size() const { return samples_.size(); }
   bool empty() const { return samples_.empty(); }
+  /// Oldest first; i < size() (front(), back(): not empty) is the caller's precondition.
   const ImuSample& operator[](std::size_t i) const { return samples_[i]; }
   const ImuSample& front() const { return samples_.front(); }
   const ImuSample& back() const { return samples_.back(); }
@@ -45,9 +47,10 @@ class ImuBuffer {
   void dropBefore(int64_t t_ns);
   /// Removes samples older than t_ns but keeps the last one at or before it (the interpolation anchor).
   void discardBefore(int64_t t_ns);
-  void popFront() { samples_.pop_front(); }
+  void popFront() { samples_.pop_front(); }  ///< precondition: not empty
   void clear() { samples_.clear(); }
 
+  /// Samples add() rejected as not newer than the last one, since construction (clear() keeps the count).
   uint64_t droppedSamples() const { return dropped_; }
 
  private:

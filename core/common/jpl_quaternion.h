@@ -19,6 +19,7 @@
 
 namespace lmsckf {
 
+/// A unit JPL quaternion q_A_B (see the file comment), kept normalized with w >= 0. A plain value type.
 class JplQuaternion {
  public:
   /// Identity rotation.
@@ -80,6 +81,7 @@ class JplQuaternion {
     return L;
   }
 
+  /// q_B_A: the conjugate, C(q^-1) = C(q)^T.
   JplQuaternion inverse() const { return JplQuaternion(Eigen::Vector4d(-q_(0), -q_(1), -q_(2), q_(3))); }
 
   /// Hamilton quaternion of the same rotation R_A_B (q_h * v_B = v_A).
@@ -87,6 +89,7 @@ class JplQuaternion {
     // JPL numbers are those of the Hamilton quaternion of R^T; conjugate it.
     return Eigen::Quaterniond(q_(3), -q_(0), -q_(1), -q_(2));
   }
+  /// From the Hamilton quaternion of R_A_B (normalized first); inverse of toHamilton().
   static JplQuaternion fromHamilton(const Eigen::Quaterniond& q_A_B) {
     return fromRotationMatrix(q_A_B.normalized().toRotationMatrix());
   }
@@ -97,6 +100,7 @@ class JplQuaternion {
   double z() const { return q_(2); }
   double w() const { return q_(3); }
 
+  /// Unit norm and w >= 0; a zero vector becomes the identity.
   void normalize() {
     const double n = q_.norm();
     q_ = (n > 0.0) ? Eigen::Vector4d(q_ / n) : Eigen::Vector4d(0.0, 0.0, 0.0, 1.0);
