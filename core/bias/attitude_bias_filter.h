@@ -12,6 +12,8 @@
 
 namespace lmsckf::bias {
 
+/// Interface of the two filter forms. Owns its state (q_I_G, b_g, covariance) and a copy of the config; a plain
+/// value behind a pointer (clone() is a deep copy); not thread-safe.
 class AttitudeBiasFilter {
  public:
   virtual ~AttitudeBiasFilter() = default;
@@ -20,6 +22,7 @@ class AttitudeBiasFilter {
   /// already scaled by the config's factors.
   static std::unique_ptr<AttitudeBiasFilter> create(const GyroBiasConfig& cfg, double gyro_noise_density,
                                                     double bias_walk_density);
+  /// A deep copy of the filter (state, covariance, config).
   virtual std::unique_ptr<AttitudeBiasFilter> clone() const = 0;
 
   /// Restarts the attitude at the tilt of the specific force acc_mps2 (zero yaw) with cfg.initial_tilt_sigma_rad;
@@ -38,18 +41,20 @@ class AttitudeBiasFilter {
 
   /// JPL [x y z w] of q_I_G (world-to-IMU; yaw arbitrary).
   const Eigen::Vector4d& attitude() const { return q_; }
+  /// b_g, rad/s, in I.
   const Eigen::Vector3d& bias() const { return b_; }
+  /// Replaces b_g (rad/s, in I); the covariance is left as it is.
   void setBias(const Eigen::Vector3d& b_radps) { b_ = b_radps; }
 
  protected:
   AttitudeBiasFilter(const GyroBiasConfig& cfg, double gyro_noise_density, double bias_walk_density)
       : cfg_(cfg), qg_(gyro_noise_density * gyro_noise_density), qb_(bias_walk_density * bias_walk_density) {}
 
-  GyroBiasConfig cfg_;
-  double qg_;  ///< gyro white-noise density squared, (rad/s)^2/Hz
-  double qb_;  ///< bias random-walk density squared, (rad/s^2)^2/Hz
-  Eigen::Vector4d q_ = Eigen::Vector4d(0, 0, 0, 1);
-  Eigen::Vector3d b_ = Eigen::Vector3d::Zero();
+  GyroBiasConfig cfg_;                               ///< a copy
+  double qg_;                                        ///< gyro white-noise density squared, (rad/s)^2/Hz
+  double qb_;                                        ///< bias random-walk density squared, (rad/s^2)^2/Hz
+  Eigen::Vector4d q_ = Eigen::Vector4d(0, 0, 0, 1);  ///< JPL [x y z w] of q_I_G
+  Eigen::Vector3d b_ = Eigen::Vector3d::Zero();      ///< b_g, rad/s
 };
 
 }  // namespace lmsckf::bias

@@ -7,6 +7,7 @@
 
 namespace lmsckf::bias {
 
+/// The error-state form; see AttitudeBiasFilter for the meaning, units and frames of each call.
 class ErrorStateBiasFilter : public AttitudeBiasFilter {
  public:
   ErrorStateBiasFilter(const GyroBiasConfig& cfg, double gyro_noise_density, double bias_walk_density)

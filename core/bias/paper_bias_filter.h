@@ -7,6 +7,7 @@
 
 namespace lmsckf::bias {
 
+/// The paper's form; see AttitudeBiasFilter for the meaning, units and frames of each call.
 class PaperBiasFilter : public AttitudeBiasFilter {
  public:
   PaperBiasFilter(const GyroBiasConfig& cfg, double gyro_noise_density, double bias_walk_density)
