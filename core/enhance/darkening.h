@@ -11,18 +11,21 @@
 
 namespace lmsckf::enhance {
 
+/// Parameters of the simulated dark exposure (the file comment gives the model).
 struct DarkeningModel {
   double gain = 1.0;        ///< light multiplier (0, 1]
   double read_sigma = 0.0;  ///< grey levels RMS
   double shot_dn = 0.0;     ///< grey levels per electron
-  unsigned seed = 1;
+  unsigned seed = 1;        ///< base seed of a run (darkeningSeed)
 };
 
-/// Parses "GAIN,READ_SIGMA[,SEED[,SHOT_DN]]"; throws InputError(source, ...) on anything else.
+/// Parses "GAIN,READ_SIGMA[,SEED[,SHOT_DN]]"; throws InputError(source, ...) on anything else, a GAIN outside
+/// (0, 1] or a negative READ_SIGMA or SHOT_DN.
 DarkeningModel parseDarkening(const std::string& text, const std::string& source = "--darken");
 
 /// Darkens a CV_8UC1 image; the noise comes from std::mt19937(rng_seed) with
-/// std::normal_distribution, pixel by pixel in row-major order (deterministic).
+/// std::normal_distribution, pixel by pixel in row-major order (deterministic). Returns a new image (the input
+/// is not modified); throws InputError for an empty or non-CV_8UC1 input.
 cv::Mat darkenImage(const cv::Mat& mono8, const DarkeningModel& m, unsigned rng_seed);
 
 /// The seed lmsckf_enhance uses for image number `salt` of a run (seed * 7919 + salt).

@@ -45,21 +45,22 @@ struct HomomorphicParams {
   int fast_downsample = 0;
 };
 
+/// CLAHE of the pair (stereo_clahe.h).
 struct ClaheParams {
   double clip_limit = 4.0;  ///< OpenCV convention: multiple of the mean bin height (paper: 4)
-  int tiles_x = 8;
-  int tiles_y = 8;
+  int tiles_x = 8;          ///< tile grid columns
+  int tiles_y = 8;          ///< tile grid rows
 };
 
 /// kAuto: enhance when the pooled mean grey of the pair drops below
 /// `dark_enter_mean`; stop when it rises above `dark_leave_mean`.
 struct AutoParams {
-  // 30 / 45 (were 50 / 70): the noise-aware tracker keeps dim frames down to
-  // mean ~30 on its own, and enhancing them only adds amplified noise
-  // (docs/evaluation.md, "Auto-mode thresholds").
-  double dark_enter_mean = 30.0;
-  double dark_leave_mean = 45.0;
-  int sample_step = 4;  ///< the mean is taken on every sample_step-th row and column
+  // 30 / 45: the noise-aware tracker keeps dim frames down to mean ~30 on its
+  // own, and enhancing them only adds amplified noise (docs/evaluation.md,
+  // "Auto-mode thresholds").
+  double dark_enter_mean = 30.0;  ///< grey levels 0-255
+  double dark_leave_mean = 45.0;  ///< grey levels 0-255, >= dark_enter_mean
+  int sample_step = 4;            ///< the mean is taken on every sample_step-th row and column
 };
 
 /// kNoiseAware, noise suppression before the high-emphasis branch: the pair is
@@ -78,7 +79,7 @@ struct DenoiseParams {
 /// output), clamped to [min_clip, clahe.clip_limit].
 struct NoiseClipParams {
   double output_noise_target = 8.0;  ///< grey levels (chosen on the TUNING family)
-  double min_clip = 1.0;
+  double min_clip = 1.0;             ///< lowest clip limit used
 };
 
 /// kNoiseAware, per-pair decision. The pair is enhanced while it is dark (the
@@ -87,10 +88,11 @@ struct NoiseClipParams {
 /// After enhancing, a pair whose output noise still exceeds max_output_noise is
 /// passed through unchanged (enhancing it would hand the tracker noise corners).
 struct DecisionParams {
-  double min_snr = 0.5;
+  double min_snr = 0.5;            ///< dimensionless signal-to-noise ratio
   double max_output_noise = 24.0;  ///< grey levels; 0 = no output check
 };
 
+/// Options of Mode::kNoiseAware.
 struct NoiseAwareParams {
   int noise_step = 8;  ///< noiseSigmaGrey sampling step (both images, input and output)
   DenoiseParams denoise;
@@ -98,6 +100,7 @@ struct NoiseAwareParams {
   DecisionParams decision;
 };
 
+/// The enhancer's parameters (YAML map `enhance` of the parameter files); a plain value copied by its users.
 struct EnhanceConfig {
   Mode mode = Mode::kAuto;
   HomomorphicParams homomorphic;
@@ -109,6 +112,7 @@ struct EnhanceConfig {
   /// clahe{clip_limit,tiles_x,tiles_y}, auto{dark_enter_mean,dark_leave_mean,sample_step},
   /// noise_aware{noise_step, denoise{target_log_noise,min_sigma_px,max_sigma_px},
   /// clip{output_noise_target,min_clip}, decision{min_snr,max_output_noise}}.
+  /// Defaults for absent keys; throws ConfigError naming the key for a bad or unknown one.
   static EnhanceConfig fromYaml(const ConfigNode& node);
   /// Cross-field checks (throws ConfigError naming the key).
   void validate(const std::string& source = "<EnhanceConfig>") const;

@@ -14,18 +14,21 @@
 
 namespace lmsckf::enhance {
 
+/// One method's output and scores on one frame.
 struct MethodResult {
-  std::string method;  ///< original, clahe, homomorphic, combined, noise_aware, combined_reference
-  cv::Mat image;       ///< the method's output (8-bit)
-  int corners = 0;
-  int real_corners = 0;
-  double mse = 0, psnr = 0, ssim = 0;
-  double noise_sigma = 0;  ///< lmsckf::noiseSigmaGrey of the output (step 2)
+  std::string method;                  ///< original, clahe, homomorphic, combined, noise_aware, combined_reference
+  cv::Mat image;                       ///< the method's output (8-bit)
+  int corners = 0;                     ///< FAST corners of the output (inside the mask)
+  int real_corners = 0;                ///< of those, within match_radius_px of a reference corner
+  double mse = 0, psnr = 0, ssim = 0;  ///< against the reference (grey levels^2, dB, [-1, 1])
+  double noise_sigma = 0;              ///< lmsckf::noiseSigmaGrey of the output (step 2)
+  /// real_corners / corners (0 without corners).
   double realShare() const { return corners ? static_cast<double>(real_corners) / corners : 0.0; }
 };
 
+/// How evaluateMethods scores the outputs.
 struct EvaluationOptions {
-  int fast_threshold = 20;
+  int fast_threshold = 20;  ///< cv::FAST threshold, grey levels
   double match_radius_px = 2.0;
   bool with_reference_path = true;  ///< also run the literal DCT pipeline (slow)
   cv::Mat valid_mask;               ///< CV_8UC1, nonzero = use; empty = whole image
@@ -36,7 +39,8 @@ struct EvaluationOptions {
 std::vector<MethodResult> evaluateMethods(const cv::Mat& dark, const cv::Mat& reference, const EnhanceConfig& cfg,
                                           const EvaluationOptions& opt);
 
-/// FAST corners (non-max suppressed) inside `mask` (empty = everywhere).
+/// FAST corners (non-max suppressed, pixel positions) of a CV_8UC1 image inside `mask` (CV_8UC1, nonzero = use;
+/// empty = everywhere); `threshold` in grey levels.
 std::vector<cv::Point> fastCorners(const cv::Mat& mono8, int threshold, const cv::Mat& mask = {});
 
 }  // namespace lmsckf::enhance

@@ -13,7 +13,7 @@ namespace lmsckf::enhance {
 
 /// One dark frame ready for evaluateMethods.
 struct EvaluationFrame {
-  std::string name;
+  std::string name;         ///< names the frame in errors and tables
   cv::Mat dark, reference;  ///< CV_8UC1, same size
   cv::Mat mask;             ///< CV_8UC1, nonzero = evaluated
   double mean_grey = 0.0;   ///< of `dark` (after the crop)
@@ -25,6 +25,7 @@ struct EvaluationFrame {
 EvaluationFrame prepareEvaluationFrame(const std::string& name, const cv::Mat& dark, const cv::Mat& reference, int crop,
                                        const cv::Mat& ignore = {});
 
+/// All methods' results on one frame.
 struct FrameEvaluation {
   EvaluationFrame frame;
   std::vector<MethodResult> methods;  ///< methods[0] is "original"
@@ -36,7 +37,7 @@ FrameEvaluation evaluateFrame(const EvaluationFrame& frame, const EnhanceConfig&
 /// One method over a set of frames.
 struct MethodSummary {
   std::string method;
-  int frames = 0;
+  int frames = 0;                ///< frames averaged
   double mean_corner_ratio = 0;  ///< corners / the original's (original: at least 1)
   double mean_real_share = 0, mean_psnr = 0, mean_ssim = 0, mean_noise_sigma = 0;
   int ssim_above_original = 0;   ///< frames with a higher SSIM than the original
@@ -51,11 +52,12 @@ std::vector<MethodSummary> summarize(const std::vector<FrameEvaluation>& frames)
 /// Where an 8-bit output's range goes (diagnosis of low-contrast outputs that
 /// FAST at a fixed threshold cannot use), inside `mask` (empty = everywhere).
 struct HistogramSummary {
-  double mean = 0, stddev = 0;
-  int p1 = 0, p10 = 0, p50 = 0, p90 = 0, p99 = 0;
-  double share_at_0 = 0, share_at_255 = 0;
-  int levels = 0;  ///< grey levels used
+  double mean = 0, stddev = 0;                     ///< grey levels
+  int p1 = 0, p10 = 0, p50 = 0, p90 = 0, p99 = 0;  ///< percentiles, grey levels
+  double share_at_0 = 0, share_at_255 = 0;         ///< fractions of the pixels at 0 and at 255
+  int levels = 0;                                  ///< grey levels used
 };
+/// The summary of a CV_8UC1 image (InputError otherwise); all zeros when the mask selects no pixel.
 HistogramSummary histogramSummary(const cv::Mat& mono8, const cv::Mat& mask = {});
 
 }  // namespace lmsckf::enhance

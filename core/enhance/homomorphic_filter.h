@@ -53,13 +53,18 @@ int fastDownsampleFactor(const HomomorphicParams& p, int width, int height);
 /// Reuses its buffers between calls; not thread-safe.
 class FastHomomorphic {
  public:
-  static constexpr int kCodes = 16384;
-  static constexpr int kSlots = 2;
+  static constexpr int kCodes = 16384;  ///< size of the log-domain code grid (and of histograms and LUTs)
+  static constexpr int kSlots = 2;      ///< one per camera of a pair
 
+  /// Copies `p`; the per-size tables are built on the first image of each size.
   explicit FastHomomorphic(const HomomorphicParams& p);
 
+  /// Step 1 on a non-empty CV_8UC1 image (CV_Assert otherwise); steps 2 and 3 then need images of this size.
   void lowPass(int slot, const cv::Mat& mono8);
+  /// Step 2: adds the codes of `img` (CV_8UC1 or CV_16UC1) to `histogram` (resized to kCodes
+  /// and zeroed when of another size, so one histogram pools both images).
   void sampleHistogram(int slot, const cv::Mat& img, std::vector<uint32_t>& histogram);
+  /// Step 3: out8 (CV_8UC1, reallocated as needed) = lut[code]; `lut` has kCodes entries (buildCodeLut).
   void map(int slot, const cv::Mat& img, const std::vector<uint8_t>& lut, cv::Mat& out8);
 
   /// h in floating point (no quantization), CV_32F; for tests and analysis (uses slot 0).
@@ -69,7 +74,7 @@ class FastHomomorphic {
   double codeToLog(int code) const { return h_min_ + code / code_scale_; }
   /// Inverse of codeToLog (not rounded).
   double logToCode(double h) const { return (h - h_min_) * code_scale_; }
-  const HomomorphicParams& params() const { return p_; }
+  const HomomorphicParams& params() const { return p_; }  ///< the copy taken at construction
 
  private:
   void prepare(int width, int height);

@@ -31,6 +31,8 @@ double denoiseSigmaPx(double sigma_log, double target, double min_sigma_px, doub
 /// Reuses its buffers; not thread-safe.
 class FixedPointBlur {
  public:
+  /// Blurs a non-empty CV_8UC1 image (wider and taller than the kernel radius) into out16 (reallocated as
+  /// needed); CV_Assert on bad input.
   void apply(const cv::Mat& mono8, double sigma_px, cv::Mat& out16);
   /// Factor by which this blur divides white noise (||B||_2 of the integer
   /// kernel, ~1 / (2 sqrt(pi) sigma)); 1 for sigma_px <= 0.

@@ -26,11 +26,13 @@
 
 namespace lmsckf::enhance {
 
+/// Copies its parameters; reuses its buffers between calls, so not thread-safe.
 class StereoClahe {
  public:
   explicit StereoClahe(const ClaheParams& p) : p_(p) {}
 
-  /// Equalizes `n` (1 or 2) same-size CV_8UC1 images with pooled tile curves.
+  /// Equalizes `n` (1 or 2) same-size CV_8UC1 images in[0..n) into out[0..n) (reallocated as needed) with pooled
+  /// tile curves; CV_Assert on other input.
   void apply(const cv::Mat* in, cv::Mat* out, int n) { apply(in, out, n, p_.clip_limit); }
   /// The same with another clip limit for this call (Mode::kNoiseAware adapts it to the noise).
   void apply(const cv::Mat* in, cv::Mat* out, int n, double clip_limit);

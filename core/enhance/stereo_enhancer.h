@@ -28,13 +28,14 @@ enum class Decision {
   kEnhanced,   ///< enhanced
   kTooNoisy,   ///< output noise above noise_aware.decision.max_output_noise -> input passed through
 };
+/// "mode_fixed", "not_dark", "no_signal", "enhanced", "too_noisy".
 const char* toString(Decision d);
 
 /// Per-pair statistics (for the tracker and the status topic). Noise levels are
 /// the larger of the two cameras', in grey levels, measured with
 /// lmsckf::noiseSigmaGrey (step noise_aware.noise_step) in every mode.
 struct EnhanceStats {
-  Mode requested = Mode::kAuto;
+  Mode requested = Mode::kAuto;  ///< the configured mode
   Mode applied = Mode::kBypass;  ///< what was actually done (kAuto resolves to kCombined or kBypass)
   double mean_grey = 0.0;        ///< pooled mean grey of the input pair (kAuto and kNoiseAware)
   bool dark = false;             ///< the hysteresis state after this pair (kAuto and kNoiseAware)
@@ -60,19 +61,24 @@ struct EnhanceStats {
 /// Throws InputError(name, ...) unless `img` is a non-empty CV_8UC1 image.
 void requireMono8(const cv::Mat& img, const std::string& name);
 
+/// Copies its config; keeps kAuto's hysteresis state and reusable buffers between calls, so one instance serves
+/// one stream and is not thread-safe.
 class StereoEnhancer {
  public:
+  /// Throws ConfigError when `cfg` fails EnhanceConfig::validate().
   explicit StereoEnhancer(const EnhanceConfig& cfg);
 
   /// Enhances cam0 and (when present) cam1. Throws InputError naming the
   /// image for empty images, other types than CV_8UC1, or cam1 of another
-  /// size than cam0. The output images are never overwritten by a later call
+  /// size than cam0, and for a cam0 smaller than max(16, 2 x tiles) pixels per side. The output images are never
+  /// overwritten by a later call
   /// while the caller still holds them (their buffers are reused only once
   /// released); in bypass they are the input images themselves.
   StereoImages process(const StereoImages& in);
   /// One image (as a pair without cam1).
   cv::Mat processImage(const cv::Mat& mono8);
 
+  /// Statistics of the last process() call.
   const EnhanceStats& lastStats() const { return stats_; }
   const EnhanceConfig& config() const { return cfg_; }
   /// Forgets kAuto's state (back to "bright").
@@ -105,7 +111,8 @@ class StereoEnhancer {
 
 /// The literal single-image pipeline of the paper, for tests and evaluation:
 /// homomorphicReferenceLog -> exp-1 -> percentile stretch -> cv::createCLAHE.
-/// `with_clahe` false stops after the stretch.
+/// `with_clahe` false stops after the stretch. Returns a new CV_8UC1 image; mono8 must be a non-empty CV_8UC1
+/// (CV_Assert).
 cv::Mat referenceEnhance(const cv::Mat& mono8, const EnhanceConfig& cfg, bool with_clahe = true);
 
 }  // namespace lmsckf::enhance

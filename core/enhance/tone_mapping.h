@@ -34,10 +34,12 @@ namespace lmsckf::enhance {
 /// Lower bound of the lift's gamma (a median at or below g_lo would need gamma -> 0).
 constexpr double kMinGamma = 0.1;
 
+/// The 8-bit mapping of one pair: t = (g - g_lo) / (g_hi - g_lo) clamped to [0, 1], out = 255 t^gamma.
 struct Stretch {
-  double g_lo = 0.0;
-  double g_hi = 1.0;
+  double g_lo = 0.0;   ///< g mapped to 0
+  double g_hi = 1.0;   ///< g mapped to 255
   double gamma = 1.0;  ///< out = 255 t^gamma; 1 = the plain linear stretch
+  /// A range too small to stretch: every pixel maps to 128.
   bool degenerate() const { return !(g_hi - g_lo > 1e-9 * std::max(1.0, std::abs(g_hi))); }
 };
 
@@ -47,13 +49,14 @@ double liftGamma(const Stretch& s, double g_median, double median_target);
 /// Exact pooled percentiles (and, with median_target > 0, the median for the lift)
 /// of the CV_64F images `g` (reference path).
 Stretch percentileStretch(const std::vector<cv::Mat>& g, double low_pct, double high_pct, double median_target = 0.0);
-/// CV_64F g -> CV_8UC1.
+/// CV_64F g -> a new CV_8UC1 image, rounded.
 cv::Mat applyStretch(const cv::Mat& g, const Stretch& s);
 
 /// Fast path: percentiles from the pooled code histogram, then one table
 /// code -> 8 bit shared by both images (FastHomomorphic::map applies it).
 Stretch stretchFromCodes(const std::vector<uint32_t>& histogram, const FastHomomorphic& f, double low_pct,
                          double high_pct, double median_target = 0.0);
+/// The table code -> 8 bit of `s` over f's code grid, into `lut` (resized to FastHomomorphic::kCodes).
 void buildCodeLut(const FastHomomorphic& f, const Stretch& s, std::vector<uint8_t>& lut);
 
 }  // namespace lmsckf::enhance
