@@ -18,18 +18,21 @@
 
 namespace lmsckf::eval {
 
+/// The alignments of the file comment.
 enum class AlignmentMode { kSe3, kPosYaw, kSim3, kNone };
 
 /// "se3" | "posyaw" | "sim3" | "none"; throws InputError otherwise.
 AlignmentMode parseAlignmentMode(const std::string& name);
+/// The name parseAlignmentMode accepts.
 std::string toString(AlignmentMode mode);
 
 /// x_gt = scale * R_gt_est * x_est + t_gt_est.
 struct Alignment {
-  Eigen::Matrix3d R_gt_est = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t_gt_est = Eigen::Vector3d::Zero();
-  double scale = 1.0;
+  Eigen::Matrix3d R_gt_est = Eigen::Matrix3d::Identity();  ///< rotation estimate world -> ground-truth world
+  Eigen::Vector3d t_gt_est = Eigen::Vector3d::Zero();      ///< m, in the ground-truth world
+  double scale = 1.0;                                      ///< 1 except for kSim3
 
+  /// A position of the estimate (m) in the ground-truth world.
   Eigen::Vector3d applyToPoint(const Eigen::Vector3d& p_est) const { return scale * R_gt_est * p_est + t_gt_est; }
   /// Orientation of the body in the ground-truth world after alignment.
   Eigen::Matrix3d applyToRotation(const Eigen::Matrix3d& R_est) const { return R_gt_est * R_est; }
@@ -41,9 +44,12 @@ Alignment umeyama(const std::vector<Eigen::Vector3d>& p_est, const std::vector<E
 
 /// Translation + yaw: R = Rz(theta) with theta maximizing
 /// sum (p_gt,c)^T Rz(theta) (p_est,c) over centred points, i.e.
-/// theta = atan2(sum(y_g x_e - x_g y_e), sum(x_g x_e + y_g y_e)). Needs >= 1 point.
+/// theta = atan2(sum(y_g x_e - x_g y_e), sum(x_g x_e + y_g y_e)). Needs >= 1 point (InputError("alignment")
+/// otherwise or when the two lists differ in length).
 Alignment alignPositionYaw(const std::vector<Eigen::Vector3d>& p_est, const std::vector<Eigen::Vector3d>& p_gt);
 
+/// The alignment of `mode` mapping p_est[k] onto p_gt[k] (same length, m); throws InputError("alignment") with
+/// too few points for the mode (kNone: 1).
 Alignment align(const std::vector<Eigen::Vector3d>& p_est, const std::vector<Eigen::Vector3d>& p_gt,
                 AlignmentMode mode);
 

@@ -12,19 +12,21 @@
 
 namespace lmsckf::eval {
 
+/// ATE of one sequence.
 struct AteResult {
-  Alignment alignment;
+  Alignment alignment;  ///< the fitted alignment (estimate -> ground truth)
   ErrorStats translation_m;
   ErrorStats rotation_rad;
   std::vector<double> translation_errors_m;  ///< per pair, in pair order
-  std::vector<double> rotation_errors_rad;
+  std::vector<double> rotation_errors_rad;   ///< per pair, in pair order
 };
 
 /// Aligns (mode) and scores. Throws InputError("alignment", ...) when there
 /// are too few pairs for the mode.
 AteResult computeAte(const std::vector<PosePair>& pairs, AlignmentMode mode);
 
-/// Applies an alignment to the estimate of every pair (for RPE and plots).
+/// Applies an alignment to the estimate (position and orientation) of every pair (for RPE and plots); returns
+/// a copy.
 std::vector<PosePair> applyAlignment(const std::vector<PosePair>& pairs, const Alignment& alignment);
 
 }  // namespace lmsckf::eval

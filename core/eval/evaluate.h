@@ -10,21 +10,23 @@
 
 namespace lmsckf::eval {
 
+/// Options of every step of evaluateSequence.
 struct EvaluationOptions {
   AssociationOptions association;
   AlignmentMode alignment = AlignmentMode::kPosYaw;
   RpeOptions rpe;
-  int64_t coverage_max_gap_ns = 250'000'000;
-  size_t min_pairs = 10;  ///< fewer associated poses is an error (scores would mean nothing)
+  int64_t coverage_max_gap_ns = 250'000'000;  ///< computeCoverage's max_gap_ns
+  size_t min_pairs = 10;                      ///< fewer associated poses is an error (scores would mean nothing)
 };
 
+/// Every metric of one sequence.
 struct SequenceEvaluation {
   std::string name;
   size_t est_poses = 0;
   size_t gt_poses = 0;
-  size_t pairs = 0;
+  size_t pairs = 0;  ///< associated poses
   AteResult ate;
-  std::vector<RpeResult> rpe;
+  std::vector<RpeResult> rpe;  ///< one per options.rpe.distances_m, on the aligned pairs
   Coverage coverage;
   double gt_path_length_m = 0.0;  ///< over the associated span
   /// max |p_est,k - p_est,0| over the whole estimate, no alignment: for static

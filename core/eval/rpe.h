@@ -17,13 +17,15 @@
 
 namespace lmsckf::eval {
 
+/// RPE at one travelled distance.
 struct RpeResult {
-  double distance_m = 0.0;
+  double distance_m = 0.0;  ///< d
   ErrorStats translation_m;
   ErrorStats translation_percent;  ///< 100 * |t(E)| / d
   ErrorStats rotation_rad;
 };
 
+/// The distances to score and how far a sub-trajectory may miss them.
 struct RpeOptions {
   std::vector<double> distances_m{1.0, 2.0, 5.0};
   double tolerance_fraction = 0.1;  ///< accepted |path(j) - path(i) - d| <= tolerance_fraction * d

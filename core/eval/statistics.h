@@ -7,12 +7,13 @@
 
 namespace lmsckf::eval {
 
+/// Statistics of one error sequence, in the unit of its values.
 struct ErrorStats {
   size_t count = 0;
   double rmse = 0.0;
   double mean = 0.0;
   double median = 0.0;
-  double std = 0.0;
+  double std = 0.0;  ///< population standard deviation
   double min = 0.0;
   double max = 0.0;
 };

@@ -11,15 +11,17 @@
 
 namespace lmsckf::eval {
 
+/// T_W_B at one time.
 struct StampedPose {
-  int64_t t_ns = 0;
-  Eigen::Vector3d p_W_B = Eigen::Vector3d::Zero();
+  int64_t t_ns = 0;                                                    ///< ns
+  Eigen::Vector3d p_W_B = Eigen::Vector3d::Zero();                     ///< m
   Eigen::Quaterniond q_W_B_hamilton = Eigen::Quaterniond::Identity();  ///< Hamilton: v_W = q * v_B
 };
 
 /// Strictly increasing in t_ns.
 using Trajectory = std::vector<StampedPose>;
 
+/// The ground truth's poses (orientations normalized), in its order.
 Trajectory fromGroundTruth(const GroundTruth& gt);
 
 /// Loads a trajectory from a TUM file, a EuRoC ground-truth CSV, or a EuRoC
