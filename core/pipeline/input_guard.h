@@ -27,6 +27,7 @@ class StrictStop : public InputError {
   explicit StrictStop(const InputError& e) : InputError(e) {}
 };
 
+/// Counts and logs dropped input items and tracks the last accepted IMU stamp; copies the log callback.
 class InputGuard {
  public:
   /// Receives one line per dropped item: "<fault>: <source>: <what>".
@@ -37,7 +38,8 @@ class InputGuard {
 
   /// True when `sample` may be fed: finite, and stamped after the last
   /// accepted sample. Otherwise dropped (kNonFinite, kOutOfOrder) under
-  /// `source` (e.g. "/imu0"; the stamp is appended).
+  /// `source` (e.g. "/imu0"; the stamp is appended). Every reject goes through reject(), so in strict mode a
+  /// bad item throws StrictStop instead of returning false (here and in acceptStereo).
   bool acceptImu(const ImuSample& sample, const std::string& source);
   /// True when cam0 (and cam1, when present) are mono8 of `width` x `height`
   /// (`width` <= 0: any size); otherwise the frame is dropped (kWrongFormat).
@@ -46,7 +48,7 @@ class InputGuard {
   /// under its fault and dropped; in strict mode thrown as StrictStop after counting.
   void reject(const InputError& error);
 
-  bool strict() const { return strict_; }
+  bool strict() const { return strict_; }  ///< whether the first bad item throws StrictStop
   /// Items dropped so far, in all and by fault.
   uint64_t dropped() const { return total_; }
   uint64_t dropped(InputFault fault) const { return counts_[static_cast<size_t>(fault)]; }
@@ -55,6 +57,7 @@ class InputGuard {
   /// Message of the first dropped item ("" if none).
   const std::string& first() const { return first_; }
 
+  /// Number of InputFault values (size of the per-fault counts).
   static constexpr size_t kFaults = static_cast<size_t>(InputFault::kWrongFormat) + 1;
 
  private:

@@ -28,11 +28,15 @@
 
 namespace lmsckf::pipeline {
 
+/// `Frame` is the payload of a frame event (moved in and out; must be default-constructible). Owns copies of
+/// everything pushed until pop() hands it out.
 template <typename Frame>
 class OrderedInputs {
  public:
   using Clock = std::chrono::steady_clock;
+  /// Release rules and buffer bounds.
   struct Options {
+    /// Hold a frame until the bias estimate for the last IMU sample before it has arrived (a corrector runs).
     bool wait_for_bias = false;
     /// The earlier rule: hold a frame until a sample *after* its stamp has
     /// arrived (same order, up to one IMU period later; kept for latency
@@ -42,11 +46,12 @@ class OrderedInputs {
     size_t max_frames = 8;  ///< older frames are dropped beyond this
     size_t max_imu = 2000;  ///< 10 s at 200 Hz; beyond, IMU is released without frames
   };
+  /// One released item: an IMU sample or a frame.
   struct Event {
     enum class Kind { kImu, kFrame } kind = Kind::kImu;
-    ImuSample imu;
-    int64_t t_ns = 0;
-    Frame frame{};
+    ImuSample imu;                         ///< kImu only
+    int64_t t_ns = 0;                      ///< stamp of the sample or frame, ns
+    Frame frame{};                         ///< kFrame only
     std::optional<GyroBiasEstimate> bias;  ///< for frames: latest estimate stamped <= t_ns
     bool forced = false;                   ///< released by the timeout
   };
@@ -64,11 +69,13 @@ class OrderedInputs {
     imu_.push_back(s);
     return true;
   }
+  /// Queues a bias estimate; one not newer than the last queued is ignored (not counted).
   void pushBias(const GyroBiasEstimate& b) {
     if (!bias_.empty() && b.t_ns <= bias_.back().t_ns) return;
     bias_.push_back(b);
   }
-  /// Returns false (and counts a drop) for a frame not after the last one.
+  /// Returns false (and counts a drop) for a frame not after the last one queued or released. Beyond
+  /// max_frames waiting, the oldest is dropped (counted).
   bool pushFrame(int64_t t_ns, Frame f) {
     if ((!frames_.empty() && t_ns <= frames_.back().t_ns) || (have_frame_ && t_ns <= last_frame_out_t_ns_)) {
       ++drops_;
@@ -86,7 +93,7 @@ class OrderedInputs {
   /// releases every waiting frame (forced when it was not ready) and all IMU.
   void endOfStream() { end_of_stream_ = true; }
 
-  /// Next event in pipeline order, if one is ready now.
+  /// Next event in pipeline order into `out`, if one is ready at `now`; false otherwise (`out` untouched).
   bool pop(Event& out, Clock::time_point now = Clock::now()) {
     if (!frames_.empty()) {
       const Pending& f = frames_.front();
@@ -113,6 +120,7 @@ class OrderedInputs {
     if (frames_.empty()) return std::nullopt;
     return frames_.front().arrived + options_.max_wait;
   }
+  /// IMU samples and frames dropped (out of order, or frames beyond max_frames).
   uint64_t drops() const { return drops_; }
   size_t pendingFrames() const { return frames_.size(); }
   size_t pendingImu() const { return imu_.size(); }

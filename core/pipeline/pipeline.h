@@ -29,20 +29,25 @@
 
 namespace lmsckf::pipeline {
 
+/// What addStereo() produced for one frame.
 struct FrameResult {
-  int64_t t_ns = 0;
+  int64_t t_ns = 0;                          ///< the images' stamp, ns
   std::optional<OdometryEstimate> odometry;  ///< nullopt while the backend is not initialized
   size_t features = 0;                       ///< tracked features given to the backend
   size_t stereo_features = 0;                ///< of which with a cam1 match
   bool enhanced = false;                     ///< the enhancer changed the images
 };
 
+/// Owns every stage; copies the config (the stages copy the calibration they need). Not thread-safe.
 class Pipeline {
  public:
   /// Throws ConfigError / InputError from the stages' constructors.
   Pipeline(const StereoCalibration& calibration, const PipelineConfig& config);
 
+  /// Feeds one IMU sample to the corrector (when on), the tracker and the backend.
   void addImu(const ImuSample& sample);
+  /// Enhances (when on), tracks and updates the backend with one stereo pair; closes the frame's timing. May
+  /// throw InputError for images a stage rejects (lmsckf_run screens them with InputGuard first).
   FrameResult addStereo(const StereoImages& images);
 
   const PipelineConfig& config() const { return config_; }
@@ -54,6 +59,7 @@ class Pipeline {
 
   /// Per-frame timing of the four stages (enhance, bias, track, backend) and their sum ("pipeline").
   std::vector<TimingSummary> timing() const;
+  /// Per-stage timers (IMU-rate work charged to the next frame).
   const StageTimer& enhanceTimer() const { return t_enhance_; }
   const StageTimer& biasTimer() const { return t_bias_; }
   const StageTimer& trackTimer() const { return t_track_; }

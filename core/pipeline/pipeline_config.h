@@ -20,6 +20,7 @@
 
 namespace lmsckf::pipeline {
 
+/// Switches of the optional stages plus every module's config (the file comment gives the YAML layout).
 struct PipelineConfig {
   /// Run the low-light enhancer before the tracker (false: raw images; `--no-enhance`).
   bool enhance = true;
@@ -33,11 +34,13 @@ struct PipelineConfig {
   bias::GyroBiasConfig gyro_bias;
   msckf::MsckfConfig msckf;
 
+  /// Every section; throws ConfigError naming the key for a bad value or an unknown key at any level.
   static PipelineConfig fromYaml(const ConfigNode& root);
   /// Only the `pipeline:` section (enhance, bias_correction) into `c`: the
   /// DDS components read it to know which optional stages run, then parse
   /// their own module's section themselves.
   static void readSwitches(const ConfigNode& root, PipelineConfig& c);
+  /// fromYaml of a file; ConfigError also when it cannot be read or parsed.
   static PipelineConfig fromYamlFile(const std::string& file) { return fromYaml(ConfigNode::loadFile(file)); }
 };
 

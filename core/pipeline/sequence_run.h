@@ -17,6 +17,7 @@
 
 namespace lmsckf::pipeline {
 
+/// How runSequence treats bad input and whom it tells; the callbacks run on the calling thread.
 struct SequenceRunOptions {
   /// Stop at the first bad input instead of dropping it (`--strict`).
   bool strict = false;
@@ -32,6 +33,7 @@ struct SequenceRunOptions {
   int width = 0, height = 0;
 };
 
+/// Everything a run computed, however it ended.
 struct SequenceRunResult {
   enum class End {
     kComplete,     ///< the sequence was played to its end
@@ -40,14 +42,14 @@ struct SequenceRunResult {
     kError,        ///< a stage or the reader threw (`message`)
   };
   End end = End::kComplete;
-  std::string message;
+  std::string message;  ///< why it ended, for kBadInput and kError; else empty
   /// Finite poses of the body in the world, camera rate.
   std::vector<GroundTruthSample> trajectory;
   /// Per processed frame: decoding cost of its images [ms] (reading, not the pipeline).
   std::vector<double> decode_cpu_ms, decode_wall_ms;
-  size_t frames = 0, frames_with_pose = 0, enhanced_frames = 0;
-  int64_t first_frame_ns = 0, last_frame_ns = 0;
-  int64_t first_pose_ns = -1;  ///< -1: no pose
+  size_t frames = 0, frames_with_pose = 0, enhanced_frames = 0;  ///< processed frames, of which with a pose / enhanced
+  int64_t first_frame_ns = 0, last_frame_ns = 0;                 ///< stamps of the first and last processed frame
+  int64_t first_pose_ns = -1;                                    ///< -1: no pose
   /// Dropped inputs: InputGuard::summary(), and the total.
   std::string dropped_summary = "none";
   uint64_t dropped = 0;

@@ -14,13 +14,15 @@ double threadCpuMs();
 /// Monotonic wall clock [ms].
 double wallMs();
 
+/// Per-frame statistics of one stage (ms); p99 is the nearest-rank percentile.
 struct TimingSummary {
   std::string stage;
-  size_t frames = 0;
+  size_t frames = 0;  ///< frames closed by endFrame()
   double cpu_mean_ms = 0.0, cpu_p99_ms = 0.0, cpu_max_ms = 0.0, cpu_total_ms = 0.0;
   double wall_mean_ms = 0.0, wall_p99_ms = 0.0, wall_total_ms = 0.0;
 };
 
+/// Accumulates one stage's time per frame; not thread-safe (the Span must run on the thread that does the work).
 class StageTimer {
  public:
   explicit StageTimer(std::string stage) : stage_(std::move(stage)) {}
@@ -44,6 +46,7 @@ class StageTimer {
   /// Closes the current frame's accumulation.
   void endFrame();
   TimingSummary summary() const;
+  /// One value per closed frame, ms.
   const std::vector<double>& cpuPerFrameMs() const { return cpu_ms_; }
   const std::vector<double>& wallPerFrameMs() const { return wall_ms_; }
   const std::string& stage() const { return stage_; }

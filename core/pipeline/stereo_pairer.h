@@ -13,11 +13,14 @@
 
 namespace lmsckf::pipeline {
 
+/// Holds unmatched halves (at most max_pending stamps; the oldest are dropped beyond); takes the images by value
+/// (cv::Mat shares pixels). Not thread-safe.
 class StereoPairer {
  public:
   explicit StereoPairer(size_t max_pending = 8) : max_pending_(max_pending) {}
 
-  /// `cam` 0 or 1; an empty Mat for cam1 means "no right image".
+  /// `cam` 0 or 1; an empty Mat for cam1 means "no right image". Returns the pair once both halves of a stamp
+  /// are in; a half not after the last completed pair is dropped (counted).
   std::optional<StereoImages> push(int cam, int64_t t_ns, cv::Mat image) {
     if (have_last_ && t_ns <= last_t_ns_) {
       ++drops_;
@@ -46,7 +49,7 @@ class StereoPairer {
     }
     return std::nullopt;
   }
-  uint64_t drops() const { return drops_; }
+  uint64_t drops() const { return drops_; }  ///< late halves and incomplete stamps dropped so far
 
  private:
   struct Half {
