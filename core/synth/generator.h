@@ -27,6 +27,7 @@
 
 namespace lmsckf::synth {
 
+/// Owns the whole world; immutable after construction except through mutableScene(). Copies its config.
 class SyntheticWorld {
  public:
   /// Loads calibration, trajectory and textures, builds scene and light.
@@ -41,9 +42,10 @@ class SyntheticWorld {
   const LightProfile& light() const { return light_; }
   const TextureBank& textures() const { return textures_; }
 
+  /// Output stamps (ns), increasing; every 10th IMU stamp is a frame stamp.
   const std::vector<int64_t>& imuStamps() const { return imu_stamps_; }
   const std::vector<int64_t>& frameStamps() const { return frame_stamps_; }
-  /// Trajectory time of a stamp (0 at the first output stamp).
+  /// Trajectory time (s) of a stamp (ns).
   double toSeconds(int64_t t_ns) const { return static_cast<double>(t_ns - traj_.t0Ns()) * 1e-9; }
   /// Noisy IMU samples with the true biases (deterministic per seed). All const
   /// methods are safe to call from several threads at once.
@@ -90,15 +92,16 @@ class SyntheticWorld {
   std::vector<FrameExposure> exposure_;  // emva1288: per frame, from auto-exposure
 };
 
+/// What generate() wrote.
 struct GenerateSummary {
-  std::string mav0_dir;
+  std::string mav0_dir;  ///< the written mav0 folder
   size_t frames = 0, imu_samples = 0;
-  double duration_s = 0.0;
-  double wall_s = 0.0;
-  double min_clearance_m = 0.0;
-  bool procedural_textures = false;
-  size_t textures = 0;
-  std::vector<DarkEpisode> episodes;
+  double duration_s = 0.0;            ///< sequence length, s
+  double wall_s = 0.0;                ///< time generate() took, s
+  double min_clearance_m = 0.0;       ///< closest approach of the body path to a scene object, m
+  bool procedural_textures = false;   ///< textures generated, not loaded from files
+  size_t textures = 0;                ///< textures loaded or generated
+  std::vector<DarkEpisode> episodes;  ///< the light profile's dark episodes
 };
 
 /// Progress: (frames done, frames total).

@@ -14,8 +14,10 @@
 
 namespace lmsckf::synth {
 
-inline const Eigen::Vector3d kGravityW(0.0, 0.0, -9.81);  ///< g_W, z up
+/// g_W, m/s^2 (world z up).
+inline const Eigen::Vector3d kGravityW(0.0, 0.0, -9.81);
 
+/// Noise and bias model of the synthetic IMU (defaults: EuRoC's imu0/sensor.yaml densities).
 struct ImuNoiseConfig {
   bool noise = true;                                                ///< add white noise
   bool biases = true;                                               ///< non-zero initial biases + random walk
@@ -29,17 +31,19 @@ struct ImuNoiseConfig {
   double acc_bias_min_mps2 = 0.01, acc_bias_max_mps2 = 0.08;
 };
 
+/// One synthetic IMU sample with the true biases (for the ground truth).
 struct SynthImuSample {
   ImuSample imu;                                              ///< what the sensor reports (in I)
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();  ///< true bias at this stamp
-  Eigen::Vector3d acc_bias_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acc_bias_mps2 = Eigen::Vector3d::Zero();    ///< true bias at this stamp
 };
 
 /// Noise-free angular rate and specific force of the IMU frame I (pose T_B_I
 /// in the body) at trajectory time t_s.
 ImuSample idealImu(const SplineTrajectory& traj, const Eigen::Isometry3d& T_B_I, double t_s);
 
-/// Samples at the given stamps (ns; trajectory time = (t_ns - traj.t0Ns()) s).
+/// Samples at the given stamps (ns, increasing; trajectory time = (t_ns - traj.t0Ns()) s). `rate_hz` scales the
+/// white-noise densities to per-sample sigmas; deterministic per `seed`.
 std::vector<SynthImuSample> synthesizeImu(const SplineTrajectory& traj, const Eigen::Isometry3d& T_B_I,
                                           const std::vector<int64_t>& stamps_ns, double rate_hz,
                                           const ImuNoiseConfig& cfg, uint64_t seed);

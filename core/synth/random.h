@@ -36,7 +36,9 @@ inline double toUnit(uint64_t x) {
 template <typename Engine>
 class Gaussian {
  public:
+  /// Keeps a pointer to `e`, which must outlive this object.
   explicit Gaussian(Engine& e) : e_(&e) {}
+  /// One N(0, 1) sample.
   double operator()() {
     if (has_spare_) {
       has_spare_ = false;
@@ -69,6 +71,7 @@ inline double uniform(std::mt19937_64& rng, double lo, double hi) {
 /// noise, about 10x cheaper than Box-Muller.
 class FastNormalTable {
  public:
+  /// The process-wide table (built on first use; thread-safe, read-only afterwards).
   static const FastNormalTable& instance() {
     static const FastNormalTable t;
     return t;
@@ -100,6 +103,7 @@ class FastNormalTable {
 class Xoshiro256 {
  public:
   using result_type = uint64_t;
+  /// State from four SplitMix64 steps of `seed`.
   explicit Xoshiro256(uint64_t seed) {
     for (auto& v : s_) v = splitmix64(seed);
   }
@@ -125,6 +129,7 @@ class Xoshiro256 {
 class PixelNoise {
  public:
   explicit PixelNoise(uint64_t seed) : eng_(seed) {}
+  /// One approximately N(0, 1) sample (FastNormalTable).
   double gauss() {
     if (left_ == 0) bits_ = eng_(), left_ = 4;
     --left_;

@@ -10,47 +10,53 @@
 
 namespace lmsckf::synth {
 
+/// How one face of a box is textured.
 struct SurfaceMaterial {
-  int texture = 0;       ///< index into the TextureBank
-  double scale_m = 2.0;  ///< metres covered by one texture width
-  double offset_u = 0.0, offset_v = 0.0;
-  float gain = 1.0f;  ///< reflectance = bias + gain * texture
+  int texture = 0;                        ///< index into the TextureBank
+  double scale_m = 2.0;                   ///< metres covered by one texture width
+  double offset_u = 0.0, offset_v = 0.0;  ///< texture offset, in texture widths
+  float gain = 1.0f;                      ///< reflectance = bias + gain * texture
   float bias = 0.0f;
 };
 
+/// A box rotated by `yaw` about world z (the room, an object or a poster); lengths in m.
 struct SceneBox {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  Eigen::Vector3d half = Eigen::Vector3d::Ones();  ///< half extents (local axes)
-  double yaw = 0.0;                                ///< rotation about world z
-  SurfaceMaterial faces[6];                        ///< -x, +x, -y, +y, -z, +z (local)
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< in W
+  Eigen::Vector3d half = Eigen::Vector3d::Ones();    ///< half extents (local axes)
+  double yaw = 0.0;                                  ///< rotation about world z, rad
+  SurfaceMaterial faces[6];                          ///< -x, +x, -y, +y, -z, +z (local)
   /// Distance from a world point to the box (0 inside).
   double distance(const Eigen::Vector3d& p_W) const;
   /// Caches cos/sin(yaw) and the bounding radius; call after changing the box.
   void finalize();
-  double cos_yaw = 1.0, sin_yaw = 0.0, radius = 1.0;
+  double cos_yaw = 1.0, sin_yaw = 0.0, radius = 1.0;  ///< set by finalize(); radius of the bounding sphere, m
 };
 
+/// A uniform sphere (tests: a known point to track).
 struct MarkerSphere {
-  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();  ///< m
   double radius_m = 0.05;
-  float reflectance = 1.0f;
+  float reflectance = 1.0f;  ///< [0, 1]
 };
 
+/// A light under the ceiling.
 struct PointLight {
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
-  double intensity = 1.0;
-  double falloff_m = 2.5;  ///< irradiance ~ 1 / (1 + (d / falloff)^2)
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< m
+  double intensity = 1.0;                         ///< relative irradiance at distance 0
+  double falloff_m = 2.5;                         ///< irradiance ~ 1 / (1 + (d / falloff)^2)
 };
 
+/// The nearest surface a ray hits.
 struct SceneHit {
-  double t = 0.0;  ///< ray parameter (metres for a unit direction)
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();
-  const SurfaceMaterial* material = nullptr;  ///< nullptr for a marker
+  double t = 0.0;                                  ///< ray parameter (metres for a unit direction)
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();   ///< hit point, m
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  ///< unit surface normal
+  const SurfaceMaterial* material = nullptr;  ///< points into the Scene (valid while it lives); nullptr for a marker
   double s_m = 0.0, t_m = 0.0;                ///< in-surface coordinates (metres)
-  float marker_reflectance = 0.0f;
+  float marker_reflectance = 0.0f;            ///< markers only
 };
 
+/// How Scene::build lays out the room (YAML map `scene`).
 struct SceneConfig {
   double wall_margin_m = 1.5;     ///< trajectory bounding box -> walls
   double floor_margin_m = 0.8;    ///< below the lowest trajectory point
@@ -63,9 +69,11 @@ struct SceneConfig {
   double light_spacing_m = 3.0;   ///< ceiling light grid
 };
 
+/// The room, its objects, lights and markers; a plain value. The const calls only read (thread-safe).
 class Scene {
  public:
-  /// Builds a room around the sampled path (world positions of the body).
+  /// Builds a room around the sampled path (world positions of the body, m); deterministic per `seed`; materials
+  /// use texture indices below `texture_count`.
   static Scene build(const std::vector<Eigen::Vector3d>& path_W, const SceneConfig& cfg, int texture_count,
                      uint64_t seed);
 
@@ -81,6 +89,7 @@ class Scene {
   /// Irradiance (relative units) arriving at a surface point with normal n.
   double irradiance(const Eigen::Vector3d& p_W, const Eigen::Vector3d& n_W) const;
 
+  /// Adds a marker sphere (not thread-safe with renders in flight).
   void addMarker(const MarkerSphere& m) { markers_.push_back(m); }
   void clearMarkers() { markers_.clear(); }
   const SceneBox& room() const { return room_; }

@@ -24,17 +24,18 @@
 
 namespace lmsckf::synth {
 
+/// Sensor constants of both cameras (YAML map `sensor`; the file comment gives the models).
 struct SensorConfig {
   std::string model = "legacy";   ///< legacy | emva1288
   double target_mean_dn = 110.0;  ///< mean grey of a normally lit frame at nominal exposure (sets the radiance scale)
   double full_well_e = 6000.0;    ///< electrons at DN 255 at unit gain (saturation capacity)
   double read_noise_e = 5.0;      ///< electrons RMS (temporal dark noise before the gain)
   double gain = 1.0;              ///< analog gain (emva1288: the fixed gain when auto-exposure is off)
-  double black_level_dn = 1.0;
+  double black_level_dn = 1.0;    ///< offset added before rounding, DN
   double exposure_ms = 5.0;       ///< nominal exposure in normal light
   double max_exposure_ms = 20.0;  ///< longest exposure (auto-exposure in the dark)
-  double vignetting_power = 2.0;
-  bool noise = true;  ///< false: the noise-free mean (no temporal noise, no fixed pattern)
+  double vignetting_power = 2.0;  ///< natural vignetting cos^k of the ray angle
+  bool noise = true;              ///< false: the noise-free mean (no temporal noise, no fixed pattern)
   // emva1288 only:
   double dark_current_eps = 0.0;  ///< mean dark current [e-/s] (adds signal and its shot noise)
   double dsnu_e = 0.0;            ///< dark signal non-uniformity, per pixel [e- RMS], fixed per camera and seed

@@ -16,14 +16,16 @@
 
 namespace lmsckf::synth {
 
+/// Pose and derivatives of B at one time.
 struct TrajectoryState {
-  double t_s = 0.0;
-  Eigen::Vector3d p_W_B = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d R_W_B = Eigen::Matrix3d::Identity();
+  double t_s = 0.0;                                       ///< s since t0_ns
+  Eigen::Vector3d p_W_B = Eigen::Vector3d::Zero();        ///< m
+  Eigen::Matrix3d R_W_B = Eigen::Matrix3d::Identity();    ///< maps B vectors into W
   Eigen::Vector3d v_W_B = Eigen::Vector3d::Zero();        ///< m/s, in W
   Eigen::Vector3d a_W_B = Eigen::Vector3d::Zero();        ///< m/s^2, in W (no gravity)
   Eigen::Vector3d w_B_radps = Eigen::Vector3d::Zero();    ///< angular velocity of B, in B
   Eigen::Vector3d dw_B_radps2 = Eigen::Vector3d::Zero();  ///< its time derivative, in B
+  /// The pose as a transform (maps B coordinates to W).
   Eigen::Isometry3d T_W_B() const {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = R_W_B;
@@ -32,8 +34,10 @@ struct TrajectoryState {
   }
 };
 
+/// A fitted spline; a plain value, const calls thread-safe.
 class SplineTrajectory {
  public:
+  /// Empty: evaluate() gives the identity at rest.
   SplineTrajectory() = default;
   /// Fits the spline to pose samples (strictly increasing stamps). Position
   /// control points are a least-squares fit to every sample; rotation control
@@ -43,12 +47,13 @@ class SplineTrajectory {
   static SplineTrajectory fit(const std::vector<GroundTruthSample>& samples, double knot_dt_s, int64_t t0_ns,
                               const std::string& source);
 
+  /// The state at t_s; outside [startTime, endTime] the spline is evaluated at the nearest end.
   TrajectoryState evaluate(double t_s) const;
   /// Valid time range [startTime, endTime] in t_s.
   double startTime() const { return start_s_; }
   double endTime() const { return start_s_ + knot_dt_s_ * static_cast<double>(numSegments()); }
-  int64_t t0Ns() const { return t0_ns_; }
-  double knotDt() const { return knot_dt_s_; }
+  int64_t t0Ns() const { return t0_ns_; }       ///< stamp of t_s = 0, ns
+  double knotDt() const { return knot_dt_s_; }  ///< knot spacing, s
 
  private:
   int numSegments() const { return static_cast<int>(pos_ctrl_.size()) - 3; }

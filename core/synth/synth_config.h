@@ -14,6 +14,7 @@
 
 namespace lmsckf::synth {
 
+/// A plain value; fromYaml + validate() give a checked one.
 struct SynthConfig {
   // Motion: a TUM file (t[s] tx ty tz qx qy qz qw) or EuRoC ground-truth CSV, else a builtin.
   std::string traj_file;         ///< empty: use `builtin`
@@ -25,7 +26,7 @@ struct SynthConfig {
   std::string difficulty = "medium";  ///< none | easy | medium | difficult | dark
   LightStaircase light;               ///< `light:` map; a non-empty staircase replaces the difficulty's episodes
   double bright_lead_s = 2.0;         ///< no dark episode before this time (filter initialization)
-  uint64_t seed = 1;
+  uint64_t seed = 1;           ///< every random choice derives from it (sensor_profile.h: tuning < 1000 <= report)
   bool blur = false;           ///< longer exposure (auto-exposure) in the dark -> motion blur
   int blur_subframes_max = 6;  ///< renders averaged over the longest exposure
 
@@ -39,9 +40,9 @@ struct SynthConfig {
   /// first; keys given beside it override the profile's values.
   std::string sensor_profile;
 
-  ImuNoiseConfig imu;
-  SceneConfig scene;
-  SensorConfig sensor;
+  ImuNoiseConfig imu;   ///< YAML map `imu`
+  SceneConfig scene;    ///< YAML map `scene`
+  SensorConfig sensor;  ///< YAML map `sensor`
 
   /// Reads every field above (nested maps `light`, `imu`, `scene`, `sensor`,
   /// `sensor.ae`); unknown keys are errors. A non-empty `profile` replaces the

@@ -9,6 +9,7 @@
 
 namespace lmsckf::synth {
 
+/// One grey texture and its mip levels; immutable after construction (const calls thread-safe).
 class MipTexture {
  public:
   static constexpr int kSize = 512;  ///< level-0 size (square, power of two)
@@ -19,7 +20,7 @@ class MipTexture {
   /// Returns reflectance in [0, 1].
   float sample(double u, double v, double footprint_texels) const;
   const std::string& name() const { return name_; }
-  float mean() const { return mean_; }
+  float mean() const { return mean_; }  ///< mean reflectance of level 0, [0, 1]
 
  private:
   float bilinear(int level, double x, double y) const;
@@ -38,11 +39,14 @@ std::vector<std::string> textureFiles(const std::string& spec);
 /// no image, so that the generator never fails for lack of textures.
 class TextureBank {
  public:
+  /// The readable images of `spec` (others, and images smaller than 16x16, are skipped); procedural(seed)
+  /// when none remains.
   static TextureBank load(const std::string& spec, uint64_t seed);
+  /// `count` generated textures, deterministic per `seed`.
   static TextureBank procedural(uint64_t seed, int count = 8);
   size_t size() const { return textures_.size(); }
   const MipTexture& operator[](size_t i) const { return textures_[i]; }
-  bool isProcedural() const { return procedural_; }
+  bool isProcedural() const { return procedural_; }  ///< generated, not loaded
 
  private:
   std::vector<MipTexture> textures_;

@@ -34,6 +34,7 @@
 
 namespace lmsckf::synth {
 
+/// Counts of one checked frame.
 struct TruthFrameStats {
   int observations = 0;  ///< tracked observations (age >= 2) with a known landmark
   int bad_cam0 = 0;      ///< cam0 reprojection error > threshold
@@ -62,19 +63,25 @@ struct TruthTrackSummary {
   int any_bad = 0;  ///< some observation > threshold
 };
 
+/// Builds and owns its own SyntheticWorld from `config` (the sequence's configuration), and remembers every
+/// track's landmark between calls. Not thread-safe.
 class SynthTruthChecker {
  public:
   /// Pixels within this radius of a track's first pixel that ray-cast to a
   /// depth off the local plane (see isOcclusionBoundary) flag the track.
   static constexpr double kOcclusionRadiusPx = 2.0;
 
+  /// Throws what SyntheticWorld's constructor throws.
   SynthTruthChecker(const SynthConfig& config, double threshold_px);
+  /// Checks one tracker output frame of the generated sequence (frames in the order the tracker made them).
   TruthFrameStats check(const FeatureFrame& frame);
   /// Also write every checked observation (t_ns,id,age,u0,v0,u1,v1,err_cam0_px,
   /// err_cam1_px,err_cam1_now_px,occlusion,err_cam0_ray_px,err_cam1_ray_px;
   /// -1 = not checked; *_ray = against the first pixel's ray only).
+  /// `out` is not owned and must outlive the checks; nullptr stops the dump.
   void dumpObservations(std::ostream* out) { dump_ = out; }
   const SyntheticWorld& world() const { return *world_; }
+  /// Over every frame checked so far.
   TruthTrackSummary trackSummary() const;
   /// True when the scene depth around cam0 pixel uv at t_ns is discontinuous
   /// (ray casts at kOcclusionRadiusPx/2 and kOcclusionRadiusPx in 8
