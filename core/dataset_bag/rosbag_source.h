@@ -23,20 +23,24 @@
 
 namespace lmsckf {
 
+/// Topic names of the three streams (EuRoC's by default).
 struct RosbagTopics {
   std::string cam0 = "/cam0/image_raw";
   std::string cam1 = "/cam1/image_raw";
   std::string imu = "/imu0";
 };
 
+/// How RosbagSource::open reads and checks a bag.
 struct RosbagSourceOptions {
   RosbagTopics topics;
-  int64_t stereo_tolerance_ns = 2'000'000;
+  int64_t stereo_tolerance_ns = 2'000'000;  ///< cam1 stamp within this of cam0's pairs them, ns
   /// Required image size (e.g. from a calibration); 0: every image must have the first cam0 image's size.
   int expected_width = 0;
   int expected_height = 0;
 };
 
+/// An opened, checked bag (SequenceSource): keeps the bag open with its image index and the IMU samples in memory;
+/// play() reads the pixels. Its players must not outlive it.
 class RosbagSource : public SequenceSource {
  public:
   /// Opens and checks `bag_file`; throws InputError (see the file comment).
@@ -48,12 +52,12 @@ class RosbagSource : public SequenceSource {
   const std::vector<std::string>& warnings() const override;
   std::unique_ptr<SequencePlayer> play(const SequencePlayer::Options& options) const override;
 
-  size_t cam1Count() const;
-  size_t imuCount() const;
-  int imageWidth() const;
-  int imageHeight() const;
+  size_t cam1Count() const;  ///< cam1 messages in the bag
+  size_t imuCount() const;   ///< IMU messages in the bag
+  int imageWidth() const;    ///< px, of every image
+  int imageHeight() const;   ///< px
 
-  struct Impl;
+  struct Impl;  ///< the bag and its index (defined in rosbag_source.cpp)
 
  private:
   explicit RosbagSource(std::unique_ptr<Impl> impl);
@@ -71,9 +75,11 @@ std::unique_ptr<SequenceSource> openSequence(const std::string& path, const std:
 /// every IMU row (frame_id imu0, orientation unknown: covariance[0] = -1 as
 /// REP 145 says), in stamp order, bag time = header stamp.
 struct BagWriteSummary {
-  size_t cam0 = 0, cam1 = 0, imu = 0;
-  std::vector<std::string> skipped;  ///< images that could not be read (not written)
+  size_t cam0 = 0, cam1 = 0, imu = 0;  ///< messages written per stream
+  std::vector<std::string> skipped;    ///< images that could not be read (not written)
 };
+/// Writes the bag (see BagWriteSummary); throws InputError for a bad folder, a stamp that is not a ROS 1 time or
+/// a bag that cannot be written.
 BagWriteSummary writeFolderToBag(const std::string& dataset_dir, const std::string& bag_file,
                                  const RosbagTopics& topics = {});
 
