@@ -5,7 +5,7 @@
 
 namespace lmsckf {
 
-/// The corrector's gyro bias at one time. Consumers subtract bias_radps from the raw gyro reading.
+/// The corrector's gyro bias b_g at one time: the corrected rate is the raw gyro reading minus bias_radps.
 struct GyroBiasEstimate {
   int64_t t_ns = 0;                                      ///< time of the last IMU sample the estimate includes, ns
   Eigen::Vector3d bias_radps = Eigen::Vector3d::Zero();  ///< in the IMU frame
