@@ -16,8 +16,7 @@ set -eu
 # TEMPORARY: folders and files not yet documented; the test passes on the rest. Empty it (and delete this
 # comment) once they are documented. Entries are paths relative to the repository root; a folder excludes the
 # headers under it.
-EXCLUDE="core/track core/msckf core/dataset core/common/stillness.h core/bias/rest_detector.h
-core/bias/motion_window.h core/bias/gyro_bias_config.h core/bias/gyro_bias_corrector.h"
+EXCLUDE="core/track core/msckf"
 
 root=$(cd "$(dirname "$0")/.." && pwd)
 self=$(cd "$(dirname "$0")" && pwd)/$(basename "$0")

@@ -8,6 +8,7 @@
 
 namespace lmsckf {
 
+/// One camera: its intrinsics (CameraModel) and its pose in the body frame B.
 struct CameraCalibration {
   std::string name;                                         ///< "cam0", "cam1"
   Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();  ///< camera in body
@@ -15,6 +16,7 @@ struct CameraCalibration {
   CameraModel model;
 };
 
+/// The IMU: its pose in B and the continuous-time noise densities of sensor.yaml (Kalibr convention).
 struct ImuCalibration {
   Eigen::Isometry3d T_B_I = Eigen::Isometry3d::Identity();  ///< IMU in body
   double rate_hz = 200.0;
@@ -24,6 +26,7 @@ struct ImuCalibration {
   double acc_random_walk = 3.0e-3;        ///< m/s^3/sqrt(Hz)
 };
 
+/// Everything the pipeline needs of the rig; a value type (copied by every stage).
 struct StereoCalibration {
   CameraCalibration cam0;
   CameraCalibration cam1;
@@ -64,6 +67,7 @@ StereoCalibration eurocDefaultCalibration();
 
 /// Writes EuRoC-format sensor.yaml files (used by the synthetic generator).
 void writeCameraCalibration(const std::string& sensor_yaml, const CameraCalibration& cam, const std::string& comment);
+/// Writes imu0/sensor.yaml in the EuRoC format; throws InputError naming the file when it cannot be written.
 void writeImuCalibration(const std::string& sensor_yaml, const ImuCalibration& imu);
 
 }  // namespace lmsckf

@@ -35,6 +35,8 @@ struct FrameTransform {
 /// base_link -> imu0, imu0 -> cam0, imu0 -> cam1 of `calib`.
 std::vector<FrameTransform> calibrationTransforms(const StereoCalibration& calib);
 
+/// Collects the calibration pieces as they arrive on the graph (two CameraInfo, the static transforms, the IMU
+/// noise) and builds the StereoCalibration once all are there. Copies what it is given; not thread-safe.
 class CalibrationAssembler {
  public:
   /// cam 0 or 1. Throws InputError(source) for a camera_info that does not

@@ -16,6 +16,7 @@
 
 namespace lmsckf {
 
+/// The fields of ROS 2 sensor_msgs/msg/CameraInfo the pipeline uses, transport-free (units: px).
 struct CameraInfo {
   std::string frame_id;  ///< header.frame_id (the camera's optical frame)
   uint32_t height = 0;   ///< px
@@ -31,6 +32,7 @@ struct CameraInfo {
 inline const std::string kPlumbBob = "plumb_bob";
 inline const std::string kEquidistant = "equidistant";
 
+/// The CameraInfo of an unrectified camera: K and D from the model, R = I, P = [K 0].
 CameraInfo toCameraInfo(const CameraModel& model, const std::string& frame_id);
 /// Throws InputError(source) naming the field: zero or non-finite K (an
 /// uncalibrated camera), skew, a K whose last row is not [0 0 1], zero size,

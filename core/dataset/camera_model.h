@@ -14,13 +14,17 @@
 
 namespace lmsckf {
 
+/// The lens models of EuRoC/Kalibr calibrations (ROS: plumb_bob, equidistant).
 enum class DistortionModel { kRadialTangential, kEquidistant };
 
 /// "radial-tangential" / "radtan" / "plumb_bob" or "equidistant" / "fisheye";
 /// throws InputError(source) for anything else.
 DistortionModel parseDistortionModel(const std::string& name, const std::string& source);
+/// "radial-tangential" or "equidistant" (EuRoC's spelling).
 std::string toString(DistortionModel model);
 
+/// Pinhole intrinsics (px) + radial-tangential or equidistant distortion; projects and undistorts. A value
+/// type, thread-safe for const use.
 class CameraModel {
  public:
   CameraModel() = default;

@@ -19,6 +19,7 @@ int64_t parseInt64(const std::string& field, const std::string& file, long line,
 /// Decimal seconds ("1403715524.90714", "1.5e3") to integer nanoseconds,
 /// exact for plain decimals (a double alone loses ~100 ns at EuRoC epochs).
 int64_t parseSecondsToNs(const std::string& field, const std::string& file, long line, const char* column);
+/// A finite decimal number; throws InputError naming file, line and column otherwise.
 double parseDouble(const std::string& field, const std::string& file, long line, const char* column);
 
 }  // namespace lmsckf::csv

@@ -26,12 +26,14 @@
 
 namespace lmsckf {
 
+/// One row of camN/data.csv: the stamp and the image file.
 struct ImageEntry {
   int64_t t_ns = 0;
   std::string path;  ///< absolute or relative to the working dir
   bool exists = false;
 };
 
+/// A cam0 image and the cam1 image paired with it.
 struct StereoEntry {
   int64_t t_ns = 0;  ///< cam0 stamp
   ImageEntry cam0;
@@ -62,6 +64,8 @@ class ImuCsvReader {
 /// (missing, truncated, not an image) or kWrongFormat (depth, channels, size).
 cv::Mat loadMonoImage(const std::string& path, int expected_width, int expected_height);
 
+/// An indexed EuRoC ASL folder (calibration, image lists, stereo pairs, IMU and ground-truth paths); images
+/// and IMU are read on demand. A value type; const use is thread-safe.
 class EurocDataset {
  public:
   /// Opens and indexes a dataset; throws InputError naming the bad file.

@@ -10,6 +10,7 @@
 
 namespace lmsckf {
 
+/// One ground-truth pose of the body B in the world W (m, s), with velocity and biases when the file has them.
 struct GroundTruthSample {
   int64_t t_ns = 0;
   Eigen::Vector3d p_W_B = Eigen::Vector3d::Zero();
@@ -19,6 +20,7 @@ struct GroundTruthSample {
   Eigen::Vector3d acc_bias_mps2 = Eigen::Vector3d::Zero();
 };
 
+/// A ground-truth trajectory (EuRoC state_groundtruth_estimate0 CSV or TUM).
 struct GroundTruth {
   std::vector<GroundTruthSample> samples;  ///< strictly increasing t_ns
   bool has_velocity_and_biases = false;    ///< EuRoC CSV yes, TUM no

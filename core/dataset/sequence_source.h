@@ -29,6 +29,8 @@ class SequencePlayer {
   virtual size_t framesDone() const = 0;
 };
 
+/// A stereo + IMU sequence to run (EuRoC folder or ROS 1 bag): frame stamps, images and IMU in time order.
+/// Implementations own their files; not thread-safe.
 class SequenceSource {
  public:
   virtual ~SequenceSource() = default;
