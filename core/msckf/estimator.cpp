@@ -28,6 +28,7 @@ Estimator::Estimator(const StereoCalibration& calibration, const MsckfConfig& co
       noise_(imuNoiseFrom(calibration.imu, config)),
       g_G_(gravityVector(config.gravity_mps2)),
       visual_(config, calibration.T_C1_C0(), focalLength(calibration)),
+      dynamic_(config, config.pixel_noise_px / focalLength(calibration), calibration.T_C1_C0(), calibration.T_C0_I()),
       gyro_bias_(config),
       health_(config) {
   const Eigen::Isometry3d T_C0_I = calib_.T_C0_I();
@@ -56,7 +57,10 @@ void Estimator::addImu(const ImuSample& s) {
   last_imu_t_ns_ = s.t_ns;
   ++status_.imu_samples;
   history_imu_.add(s);
-  history_imu_.dropBefore(s.t_ns - toNanoseconds(config_.still_window_s + 0.2));
+  const double history_s = config_.dynamic_init.enabled
+                               ? std::max(config_.still_window_s, config_.dynamic_init.window_s + 0.1)
+                               : config_.still_window_s;
+  history_imu_.dropBefore(s.t_ns - toNanoseconds(history_s + 0.2));
   if (!initialized_) return;
   pending_imu_.add(s);
   integrateNominal(rate_state_, rate_prev_, s, g_G_);
@@ -126,6 +130,7 @@ void Estimator::initializeAt(const ImuState& imu_in) {
   imu.p_I_C0 = extrinsics_.p_I_C0;
   startFilter(imu, initialCovariance(imu, config_, std::nullopt, config_.init_sigma_velocity_mps));
   status_.message = "initialized from a given state";
+  status_.init_mode = "given";
 }
 
 void Estimator::tryInitialize(int64_t t_ns) {
@@ -134,12 +139,25 @@ void Estimator::tryInitialize(int64_t t_ns) {
     return;
   }
   const StillnessReport rep = detectStill(history_imu_, t_ns, config_);
-  if (!rep.still) {
-    status_.message = "not initialized, waiting for a still window: " + rep.reason;
-    return;
-  }
   std::optional<GyroBiasEstimate> bias;
   if (config_.gyro_bias_fusion != GyroBiasFusion::kOff && bias_ && bias_->valid) bias = bias_;
+  if (!rep.still) {
+    // Static initialization is preferred: the dynamic one is tried only once the still detector has a full
+    // window and says "moving".
+    if (tryDynamicInitialize(rep, bias)) return;
+    status_.message = "not initialized, waiting for a still window: " + rep.reason + status_.message;
+    if (config_.dynamic_init.enabled && !rep.enough_data)
+      status_.message += "; dynamic init: waiting for a full window";
+    return;
+  }
+  // The IMU cannot tell still from constant velocity; the images can: a window "still" by the IMU in which
+  // the alignment finds the platform moving starts the filter in motion.
+  moving_by_vision_ = false;
+  if (tryDynamicInitialize(rep, bias, config_.dynamic_init.max_still_speed_mps)) return;
+  if (moving_by_vision_) {
+    status_.message = "not initialized: still by the IMU but moving in the images; " + status_.message;
+    return;
+  }
   ImuState imu;
   Eigen::MatrixXd P;
   staticInitialState(rep, t_ns, config_, extrinsics_, bias, imu, P);
@@ -149,6 +167,44 @@ void Estimator::tryInitialize(int64_t t_ns) {
   os << "initialized (static, acc std " << rep.acc_std_mps2 << " m/s^2, gyro std " << rep.gyro_std_radps
      << " rad/s, gyro bias from " << (bias ? "the corrector" : "the still window") << ")";
   status_.message = os.str();
+  status_.init_mode = "static";
+  reinit_anchor_.reset();
+}
+
+bool Estimator::tryDynamicInitialize(const StillnessReport& still, const std::optional<GyroBiasEstimate>& bias,
+                                     double min_speed_mps) {
+  status_.message.clear();
+  if (!config_.dynamic_init.enabled || !still.enough_data) return false;
+  const DynamicInitResult r = dynamic_.solve(history_imu_, bias, reinit_anchor_, extrinsics_);
+  if (!r.ok) {
+    status_.message = "dynamic init: " + r.reason;
+    // Moving at constant velocity: neither start (the still detector would take it for still).
+    moving_by_vision_ = r.constant_velocity && r.speed_mps > config_.dynamic_init.max_still_speed_mps;
+    return false;
+  }
+  if (r.speed_mps <= min_speed_mps) return false;
+  const bool reinit = reinit_anchor_.has_value();
+  startFilter(r.imu, r.P);
+  if (bias) gyro_bias_.markUsed(bias->t_ns);
+  ++status_.dynamic_inits;
+  if (reinit) ++status_.reinits_in_motion;
+  status_.init_mode = "dynamic";
+  status_.init_flags = r.reason;
+  status_.message = std::string(reinit ? "re-initialized in motion" : "initialized") + " (dynamic: " + r.summary() +
+                    (r.anchored ? ", world frame continued" : "") + ")";
+  reinit_anchor_.reset();
+  return true;
+}
+
+void Estimator::rememberGoodState() {
+  WorldAnchor a;
+  a.t_ns = x_.imu.t_ns;
+  a.R_G_I = x_.imu.R_I_G().transpose();
+  a.p_G_I = x_.imu.p_G_I;
+  a.P_pos = x_.P.block<3, 3>(kPos, kPos);
+  const Eigen::Matrix3d P_th_G = a.R_G_I * x_.P.block<3, 3>(kTheta, kTheta) * a.R_G_I.transpose();
+  a.yaw_sigma_rad = std::sqrt(std::max(P_th_G(2, 2), 0.0));
+  last_good_ = a;
 }
 
 void Estimator::forceReset(const std::string& reason) {
@@ -163,6 +219,20 @@ void Estimator::onlineReset(const std::string& reason) {
   const ImuState& s = x_.imu;
   const bool state_finite = s.q_I_G.coeffs().allFinite() && s.p_G_I.allFinite() && s.v_G_I.allFinite() &&
                             s.b_g.allFinite() && s.b_a.allFinite();
+  if (config_.dynamic_init.enabled && !detectStill(history_imu_, last_frame_t_ns_, config_).still) {
+    // Moving: start over in motion from the last window of frames; the world frame continues at the last
+    // good state (its yaw and position). Until that succeeds there is no output.
+    initialized_ = false;
+    status_.initialized = false;
+    x_ = FilterState();
+    visual_.reset();
+    pending_imu_.clear();
+    reinit_anchor_ = last_good_;
+    tryInitialize(last_frame_t_ns_);
+    if (!initialized_)
+      status_.message = "reset after divergence (" + reason + "): re-initializing in motion; " + status_.message;
+    return;
+  }
   if (!state_finite) {
     // Nothing to keep: start over from a still window.
     initialized_ = false;
@@ -191,6 +261,7 @@ void Estimator::onlineReset(const std::string& reason) {
   startFilter(r, P);
   prev_imu_ = history_imu_.sampleAt(keep_t);
   status_.message = "online reset after divergence: " + reason;
+  status_.init_mode = "online reset";
 }
 
 void Estimator::resetImuRateState() {
@@ -210,6 +281,7 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
     return std::nullopt;
   }
   const int64_t t = frame.t_ns;
+  if (config_.dynamic_init.enabled) dynamic_.addFrame(frame);
   if (!initialized_) {
     tryInitialize(t);
     if (!initialized_) {
@@ -243,6 +315,8 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
     status_.last_divergence = why;
     onlineReset(why);
     if (!initialized_) return std::nullopt;
+  } else {
+    rememberGoodState();
   }
   status_.window_size = static_cast<int>(x_.clones.size());
   status_.map_features = static_cast<int>(visual_.features().size());

@@ -15,9 +15,11 @@
 #include "common/types.h"
 #include "dataset/calibration.h"
 #include "msckf/chi2.h"
+#include "msckf/dynamic_initializer.h"
 #include "msckf/feature.h"
 #include "msckf/gyro_bias_updater.h"
 #include "msckf/health.h"
+#include "msckf/initialization.h"
 #include "msckf/msckf_config.h"
 #include "msckf/propagation.h"
 #include "msckf/state.h"
@@ -45,7 +47,11 @@ struct EstimatorStatus {
   double last_frame_ms = 0.0;                 ///< backend time of the last frame (propagation + update)
   double mean_frame_ms = 0.0;
   double max_frame_ms = 0.0;
-  int64_t init_t_ns = 0;  ///< stamp of the last (re-)initialization
+  int64_t init_t_ns = 0;      ///< stamp of the last (re-)initialization
+  std::string init_mode;      ///< how the filter was last started: "static", "dynamic", "given", "online reset"
+  std::string init_flags;     ///< what the last dynamic initialization flagged ("" = nothing), e.g. b_a fixed at 0
+  int dynamic_inits = 0;      ///< dynamic (in-motion) initializations, first start and re-initializations
+  int reinits_in_motion = 0;  ///< of those, re-initializations after a divergence / reset
 };
 
 /// The backend. Holds its own copies of the calibration and the configuration; owns the filter state,
@@ -69,7 +75,9 @@ class Estimator {
   /// Starts the filter at a given state (tests, ground-truth starts). The
   /// extrinsics of `imu` are replaced by the calibration's.
   void initializeAt(const ImuState& imu);
-  /// Forces the online reset (tests of the health path).
+  /// Forces the online reset (tests of the health path). With dynamic_init.enabled and the platform moving,
+  /// the filter re-initializes in motion from the last window of frames (yaw and position carried over from
+  /// the last good state) instead of re-opening the covariance around the current state.
   void forceReset(const std::string& reason);
 
   const FilterState& filterState() const { return x_; }
@@ -82,6 +90,11 @@ class Estimator {
   void tryInitialize(int64_t t_ns);
   void startFilter(const ImuState& imu, const Eigen::MatrixXd& P);
   void onlineReset(const std::string& reason);
+  /// Starts the filter from the dynamic initializer when enabled, the still window is full, the alignment
+  /// is accepted and its speed exceeds min_speed_mps. Leaves "dynamic init: <why not>" in status_.message.
+  bool tryDynamicInitialize(const StillnessReport& still, const std::optional<GyroBiasEstimate>& bias,
+                            double min_speed_mps = -1.0);
+  void rememberGoodState();
   void resetImuRateState();
   OdometryEstimate toOdometry(const ImuState& s, const ImuSample& last_imu) const;
 
@@ -89,7 +102,11 @@ class Estimator {
   MsckfConfig config_;
   ImuNoise noise_;
   Eigen::Vector3d g_G_;
-  VisualUpdater visual_;  ///< owns the feature tracks
+  VisualUpdater visual_;                      ///< owns the feature tracks
+  DynamicInitializer dynamic_;                ///< the last frames' stereo points (fed only when dynamic_init.enabled)
+  std::optional<WorldAnchor> last_good_;      ///< pose after the last healthy frame
+  std::optional<WorldAnchor> reinit_anchor_;  ///< where a pending re-initialization continues the world frame
+  bool moving_by_vision_ = false;             ///< the last alignment was refused for constant velocity at speed
   GyroBiasUpdater gyro_bias_;
   HealthMonitor health_;
   ImuState extrinsics_;  ///< calibration's q_C0_I, p_I_C0

@@ -26,6 +26,31 @@ TriangulationConfig TriangulationConfig::fromYaml(const ConfigNode& n) {
   return c;
 }
 
+DynamicInitConfig DynamicInitConfig::fromYaml(const ConfigNode& n) {
+  DynamicInitConfig c;
+  n.read("enabled", c.enabled);
+  n.readInRange("window_s", c.window_s, 0.2, 5.0);
+  n.readInRange("min_frames", c.min_frames, 3, 1000);
+  n.readInRange("min_features", c.min_features, 3, 10000);
+  n.readInRange("min_observations", c.min_observations, 2, 1000);
+  n.readInRange("max_depth_m", c.max_depth_m, 0.5, 1e3);
+  n.readInRange("max_iterations", c.max_iterations, 1, 100);
+  n.readInRange("outlier_sigma", c.outlier_sigma, 1.0, 100.0);
+  n.readInRange("max_residual_rms", c.max_residual_rms, 0.1, 100.0);
+  n.readInRange("max_gravity_error_mps2", c.max_gravity_error_mps2, 0.01, 5.0);
+  n.readInRange("max_condition", c.max_condition, 10.0, 1e16);
+  n.readInRange("max_tilt_sigma_rad", c.max_tilt_sigma_rad, 1e-5, 1.0);
+  n.readInRange("max_velocity_sigma_mps", c.max_velocity_sigma_mps, 1e-4, 10.0);
+  n.readInRange("max_gyro_bias_sigma_radps", c.max_gyro_bias_sigma_radps, 1e-6, 1.0);
+  n.readInRange("acc_bias_prior_sigma_mps2", c.acc_bias_prior_sigma_mps2, 1e-4, 10.0);
+  n.readInRange("max_still_speed_mps", c.max_still_speed_mps, 0.0, 10.0);
+  n.readInRange("min_acc_excitation_mps2", c.min_acc_excitation_mps2, 0.0, 10.0);
+  n.read("refuse_constant_velocity", c.refuse_constant_velocity);
+  n.readInRange("covariance_scale", c.covariance_scale, 1.0, 1e4);
+  n.finish();
+  return c;
+}
+
 MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
   MsckfConfig c;
   n.readInRange("gravity_mps2", c.gravity_mps2, 9.0, 10.5);
@@ -68,6 +93,7 @@ MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("init_sigma_velocity_mps", c.init_sigma_velocity_mps, 1e-6, 100.0);
   n.readInRange("init_sigma_gyro_bias_radps", c.init_sigma_gyro_bias_radps, 1e-7, 1.0);
   n.readInRange("init_sigma_acc_bias_mps2", c.init_sigma_acc_bias_mps2, 1e-6, 10.0);
+  c.dynamic_init = DynamicInitConfig::fromYaml(n.child("dynamic_init"));
 
   std::string fusion = toString(c.gyro_bias_fusion);
   n.readChoice("gyro_bias_fusion", fusion, {"off", "initial", "continuous"});

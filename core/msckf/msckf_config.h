@@ -25,6 +25,32 @@ struct TriangulationConfig {
   static TriangulationConfig fromYaml(const ConfigNode& node);
 };
 
+/// Dynamic initialization (msckf/dynamic_initializer.h), the `dynamic_init:` sub-map of the MSCKF's YAML.
+/// Used only when the still detector has a full window and says "not still": static init stays preferred.
+struct DynamicInitConfig {
+  bool enabled = false;                 ///< off: behaviour of the static-only backend (waits for a still window)
+  double window_s = 1.0;                ///< span of stereo frames (and IMU) the alignment uses
+  int min_frames = 12;                  ///< stereo frames in the window
+  int min_features = 20;                ///< tracks seen in >= min_observations frames of the window
+  int min_observations = 3;             ///< frames a track needs to enter the alignment
+  double max_depth_m = 20.0;            ///< stereo points farther than this are not used (depth sigma ~ z^2)
+  int max_iterations = 10;              ///< Gauss-Newton iterations of the refinement
+  double outlier_sigma = 5.0;           ///< whitened 3-D residual of an observation above this: its track is dropped
+  double max_residual_rms = 2.0;        ///< whitened residual RMS per degree of freedom above this: refused
+  double max_gravity_error_mps2 = 1.0;  ///< linear solve's | |g| - gravity | above this: refused
+  double max_condition = 1e9;           ///< condition number of the Jacobi-scaled information matrix
+  double max_tilt_sigma_rad = 0.03;     ///< 1-sigma of the gravity direction
+  double max_velocity_sigma_mps = 0.2;
+  double max_gyro_bias_sigma_radps = 0.02;
+  double acc_bias_prior_sigma_mps2 = 0.1;  ///< prior b_a ~ N(0, sigma^2); flagged when the window does not halve it
+  double min_acc_excitation_mps2 = 0.05;   ///< spread of the world-frame acceleration below this: "constant velocity"
+  double max_still_speed_mps = 0.05;  ///< still by the IMU but the alignment's speed above this: dynamic, not static
+  bool refuse_constant_velocity = false;  ///< true: refuse such a window instead of flagging it
+  double covariance_scale = 4.0;          ///< the solution's covariance is inflated by this (time-correlated errors)
+
+  static DynamicInitConfig fromYaml(const ConfigNode& node);
+};
+
 struct MsckfConfig {
   // --- World -------------------------------------------------------------
   double gravity_mps2 = 9.81;  ///< g_G = [0, 0, -gravity]
@@ -69,6 +95,7 @@ struct MsckfConfig {
   double init_sigma_velocity_mps = 0.05;
   double init_sigma_gyro_bias_radps = 0.005;
   double init_sigma_acc_bias_mps2 = 0.05;
+  DynamicInitConfig dynamic_init;  ///< `dynamic_init:` sub-map
 
   // --- Gyro-bias corrector fusion ----------------------------------------
   GyroBiasFusion gyro_bias_fusion = GyroBiasFusion::kInitial;

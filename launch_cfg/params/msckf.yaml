@@ -48,6 +48,29 @@ init_sigma_velocity_mps: 0.05
 init_sigma_gyro_bias_radps: 0.005
 init_sigma_acc_bias_mps2: 0.05
 
+# Dynamic initialization in motion (stereo + IMU alignment over a short window; docs/msckf.md). Off: the
+# backend waits for a still window. Static initialization stays preferred when the platform is still.
+dynamic_init:
+  enabled: false
+  window_s: 1.0
+  min_frames: 12
+  min_features: 20
+  min_observations: 3
+  max_depth_m: 20.0
+  max_iterations: 10
+  outlier_sigma: 5.0
+  max_residual_rms: 2.0
+  max_gravity_error_mps2: 1.0
+  max_condition: 1.0e9
+  max_tilt_sigma_rad: 0.03
+  max_velocity_sigma_mps: 0.2
+  max_gyro_bias_sigma_radps: 0.02
+  acc_bias_prior_sigma_mps2: 0.1
+  min_acc_excitation_mps2: 0.05
+  max_still_speed_mps: 0.05
+  refuse_constant_velocity: false
+  covariance_scale: 4.0
+
 # Gyro-bias corrector (core/bias) fusion: off | initial | continuous
 gyro_bias_fusion: initial
 gyro_bias_cov_scale: 1.0        # continuous mode: 1 hurts on the dark twins, 1000 is harmless (docs/msckf.md)

@@ -18,8 +18,12 @@ namespace lmsckf::msckf::test {
 struct SimConfig {
   double duration_s = 20.0;
   double still_s = 0.0;  ///< still at the start
-  double ramp_s = 2.0;   ///< smooth ramp from still into full motion
+  double ramp_s = 2.0;   ///< smooth ramp from still into full motion; <= 0: full motion from t = 0
+  double phase_s = 0.0;  ///< the sinusoids start at this phase (a start in the middle of the motion)
   double motion_scale = 1.0;
+  double rotation_scale = 1.0;                                      ///< amplitudes of the attitude sinusoids
+  double angular_rate_scale = 1.0;                                  ///< frequencies of the attitude sinusoids
+  Eigen::Vector3d constant_velocity_mps = Eigen::Vector3d::Zero();  ///< added to the motion from t = 0
   double imu_rate_hz = 200.0;
   double cam_rate_hz = 20.0;
   double pixel_noise_px = 1.0;
@@ -55,7 +59,9 @@ class Simulator {
   Truth truth(double t) const {
     const double tau = t - cfg_.still_s;
     double e = 0.0, de = 0.0, dde = 0.0;
-    if (tau > 0.0) {
+    if (cfg_.ramp_s <= 0.0) {
+      e = 1.0;
+    } else if (tau > 0.0) {
       const double T = cfg_.ramp_s, u = std::min(tau / T, 1.0);
       if (u < 1.0) {  // smootherstep 6u^5 - 15u^4 + 10u^3
         e = u * u * u * (u * (6.0 * u - 15.0) + 10.0);
@@ -65,7 +71,7 @@ class Simulator {
         e = 1.0;
       }
     }
-    const double s = cfg_.motion_scale, tt = std::max(tau, 0.0);
+    const double s = cfg_.motion_scale, tt = std::max(tau, 0.0) + cfg_.phase_s;
     // Position: p0 + e(t) f(t), f a sum of sines.
     const Eigen::Vector3d A(1.2 * s, 0.8 * s, 0.3 * s), w(0.7, 0.9, 1.3);
     Eigen::Vector3d f, df, ddf;
@@ -76,11 +82,12 @@ class Simulator {
     }
     Truth out;
     out.t_s = t;
-    out.p_G_I = p0_ + e * f;
-    out.v_G_I = de * f + e * df;
+    out.p_G_I = p0_ + e * f + cfg_.constant_velocity_mps * t;
+    out.v_G_I = de * f + e * df + cfg_.constant_velocity_mps;
     out.a_G = dde * f + 2.0 * de * df + e * ddf;
     // Orientation: R = Rz(yaw) * R0 * Ry(pitch) * Rx(roll), angles = base + e g(t).
-    const Eigen::Vector3d B(0.5 * s, 0.15 * s, 0.2 * s), wa(0.5, 1.1, 0.8);
+    const double r = s * cfg_.rotation_scale;
+    const Eigen::Vector3d B(0.5 * r, 0.15 * r, 0.2 * r), wa = cfg_.angular_rate_scale * Eigen::Vector3d(0.5, 1.1, 0.8);
     Eigen::Vector3d ang = base_angles_, dang = Eigen::Vector3d::Zero();
     for (int i = 0; i < 3; ++i) {
       const double g = B(i) * std::sin(wa(i) * tt), dg = B(i) * wa(i) * std::cos(wa(i) * tt);

@@ -45,5 +45,12 @@ TEST(MsckfConfig, TriangulationErrorsNameTheKey) {
       "test.yaml: triangulation_max_depth_m: moved to the triangulation sub-map: triangulation: {max_depth_m: ...}");
 }
 
+TEST(MsckfConfig, DynamicInitErrorsNameTheKey) {
+  EXPECT_EQ(errorOf("dynamic_init: {window_s: 0.01}"),
+            "test.yaml: dynamic_init.window_s: must be in [0.2, 5], got 0.01");
+  EXPECT_EQ(errorOf("dynamic_init: {enable: true}"),
+            "test.yaml: dynamic_init.enable: unknown key (misspelt, or not a parameter of this module)");
+}
+
 }  // namespace
 }  // namespace lmsckf::msckf
