@@ -178,8 +178,8 @@ TEST(MsckfDynamicInit, StaticStaysPreferredWhenStill) {
 
 TEST(MsckfDynamicInit, RefusesAWindowWithTooFewTracks) {
   test::SimConfig sc = inMotion(3.0);
-  sc.landmarks = 40;
-  sc.max_features = 10;
+  sc.landmarks = 12;  // at most 12 track ids (no random track loss): fewer than min_features = 20
+  sc.track_end_probability = 0.0;
   const DynRun r = runDynamic(sc);
   EXPECT_FALSE(r.initialized);
   EXPECT_NE(r.status.message.find("too few tracks"), std::string::npos) << r.status.message;
