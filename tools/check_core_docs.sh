@@ -16,7 +16,7 @@ set -eu
 # TEMPORARY: folders and files not yet documented; the test passes on the rest. Empty it (and delete this
 # comment) once they are documented. Entries are paths relative to the repository root; a folder excludes the
 # headers under it.
-EXCLUDE="core/track core/msckf"
+EXCLUDE="core/track"
 
 root=$(cd "$(dirname "$0")/.." && pwd)
 self=$(cd "$(dirname "$0")" && pwd)/$(basename "$0")

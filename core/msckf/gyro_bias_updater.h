@@ -10,6 +10,8 @@
 
 namespace lmsckf::msckf {
 
+/// The gyro-bias updater of the Estimator (copies its config); applies each new corrector estimate once
+/// through the one EKF update. Not thread-safe.
 class GyroBiasUpdater {
  public:
   explicit GyroBiasUpdater(const MsckfConfig& config) : config_(config) {}

@@ -52,6 +52,8 @@ struct DynamicInitConfig {
   static DynamicInitConfig fromYaml(const ConfigNode& node);
 };
 
+/// Every parameter of the backend (the `msckf:` map of pipeline.yaml / msckf.yaml), validated on load; the
+/// Estimator copies it. Angles in rad, lengths in m, times in s, noise scales multiply the calibration's densities.
 struct MsckfConfig {
   // --- World -------------------------------------------------------------
   double gravity_mps2 = 9.81;  ///< g_G = [0, 0, -gravity]
@@ -113,6 +115,7 @@ struct MsckfConfig {
   static MsckfConfig fromYamlFile(const std::string& file) { return fromYaml(ConfigNode::loadFile(file)); }
 };
 
+/// "off", "initial" or "continuous" (the YAML spelling of `gyro_bias_fusion`).
 std::string toString(GyroBiasFusion mode);
 
 }  // namespace lmsckf::msckf

@@ -23,6 +23,7 @@ struct ImuNoise {
   double acc_var = 0.0;        ///< (m/s^2)^2 / Hz
   double acc_bias_var = 0.0;   ///< (m/s^3)^2 / Hz
 };
+/// Continuous-time densities squared from the calibration, each multiplied by its MsckfConfig noise scale squared.
 ImuNoise imuNoiseFrom(const ImuCalibration& calib, const MsckfConfig& config);
 
 /// RK4 of q_I_G, v_G_I, p_G_I from a.t_ns to b.t_ns; the bias-corrected

@@ -39,6 +39,8 @@ inline constexpr int kImuDim = 21;
 inline constexpr int kCloneDim = 6;
 inline constexpr int kTheta = 0, kBg = 3, kVel = 6, kBa = 9, kPos = 12, kThetaExt = 15, kPosExt = 18;
 
+/// The IMU part of the filter state at t_ns (G = world, gravity along -z; I = IMU; C0 = cam0), with the
+/// cam0-IMU extrinsics it estimates; error-state order given by the k* offsets above.
 struct ImuState {
   int64_t t_ns = 0;
   JplQuaternion q_I_G;  ///< JPL: C(q_I_G) = R_I_G

@@ -21,7 +21,9 @@ struct TriangulationParams {
   int max_iterations = 10;
 };
 
+/// Why a track was (not) triangulated (counted in the backend status).
 enum class TriangulationResult { kOk, kTooFewViews, kLowParallax, kBadDepth, kLargeResidual };
+/// A short lower-case name for logs and counters (static storage).
 const char* toString(TriangulationResult r);
 
 /// One view: the camera pose (R_C_G, p_G_C) and the normalized observation.
