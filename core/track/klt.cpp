@@ -18,9 +18,9 @@ void Klt::buildPyramid(const cv::Mat& img, std::vector<cv::Mat>& pyr, bool with_
 void Klt::track(const std::vector<cv::Mat>& from, const std::vector<cv::Mat>& to,
                 const std::vector<cv::Point2f>& from_px, std::vector<cv::Point2f>& to_px, std::vector<uchar>& status,
                 int max_level) const {
-  std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(from, to, from_px, to_px, status, err, win_, max_level, term_, cv::OPTFLOW_USE_INITIAL_FLOW,
-                           min_eig_);
+  // No error output: OpenCV then skips the extra pass over every window at level 0.
+  cv::calcOpticalFlowPyrLK(from, to, from_px, to_px, status, cv::noArray(), win_, max_level, term_,
+                           cv::OPTFLOW_USE_INITIAL_FLOW, min_eig_);
 }
 
 }  // namespace lmsckf::track
