@@ -19,7 +19,8 @@ class Klt {
 
   /// Tracks from_px (pixels of pyramid `from`) into pyramid `to`, starting from
   /// the seeds in to_px (overwritten with the results), on max_level + 1
-  /// levels. status[i] != 0 when point i converged.
+  /// levels: levels >= 1 stop at klt_coarse_epsilon, level 0 at klt_epsilon.
+  /// status[i] != 0 when point i converged on level 0.
   void track(const std::vector<cv::Mat>& from, const std::vector<cv::Mat>& to, const std::vector<cv::Point2f>& from_px,
              std::vector<cv::Point2f>& to_px, std::vector<uchar>& status, int max_level) const;
 
@@ -30,7 +31,8 @@ class Klt {
 
  private:
   cv::Size win_;
-  cv::TermCriteria term_;
+  cv::TermCriteria term_;         ///< level 0
+  cv::TermCriteria coarse_term_;  ///< levels 1 and up
   int levels_;
   double min_eig_;
 };

@@ -42,6 +42,7 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("pyramid_levels", c.pyramid_levels, 0, 8);
   n.readInRange("klt_max_iterations", c.klt_max_iterations, 1, 1000);
   n.readInRange("klt_epsilon", c.klt_epsilon, 1e-6, 1.0);
+  n.readInRange("klt_coarse_epsilon", c.klt_coarse_epsilon, 1e-6, 1.0);
   n.readInRange("klt_min_eig", c.klt_min_eig, 0.0, 1.0);
   n.read("forward_backward_check", c.forward_backward_check);
   n.readInRange("forward_backward_px", c.forward_backward_px, 0.01, 100.0);
@@ -83,6 +84,7 @@ void TrackerConfig::validate(const std::string& source) const {
   if (klt_window_px < 5 || klt_window_px % 2 == 0) bad("klt_window_px must be odd and >= 5");
   if (patch_window_px < 5 || patch_window_px % 2 == 0) bad("patch_window_px must be odd and >= 5");
   if (pyramid_levels < 0 || pyramid_levels > 8) bad("pyramid_levels must be in [0, 8]");
+  if (!(klt_epsilon > 0.0) || !(klt_coarse_epsilon > 0.0)) bad("klt_epsilon and klt_coarse_epsilon must be positive");
   if (max_features < 1) bad("max_features must be >= 1");
   if (fast_threshold < 1 || fast_threshold > 254) bad("fast_threshold must be in [1, 254]");
   if (!(fast_noise_factor >= 0.0)) bad("fast_noise_factor must be >= 0");

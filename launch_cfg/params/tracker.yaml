@@ -19,7 +19,8 @@ klt_window_px: 15            # KLT cost grows with the window area
 patch_window_px: 15          # patches of the appearance tests (ZNCC, birth alignment)
 pyramid_levels: 3
 klt_max_iterations: 30
-klt_epsilon: 0.01
+klt_epsilon: 0.01           # level 0
+klt_coarse_epsilon: 0.1     # levels 1 and up (px of that level)
 klt_min_eig: 0.0001
 forward_backward_check: true
 forward_backward_px: 1.0
