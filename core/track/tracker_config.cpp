@@ -81,7 +81,7 @@ void TrackerConfig::validate(const std::string& source) const {
   if (grid_min_per_cell > grid_max_per_cell)
     bad("grid_min_per_cell (" + std::to_string(grid_min_per_cell) + ") must not exceed grid_max_per_cell (" +
         std::to_string(grid_max_per_cell) + ")");
-  if (klt_window_px < 5 || klt_window_px % 2 == 0) bad("klt_window_px must be odd and >= 5");
+  if (klt_window_px < 5) bad("klt_window_px must be >= 5");
   if (patch_window_px < 5 || patch_window_px % 2 == 0) bad("patch_window_px must be odd and >= 5");
   if (pyramid_levels < 0 || pyramid_levels > 8) bad("pyramid_levels must be in [0, 8]");
   if (!(klt_epsilon > 0.0) || !(klt_coarse_epsilon > 0.0)) bad("klt_epsilon and klt_coarse_epsilon must be positive");

@@ -65,9 +65,10 @@ struct TrackerConfig {
   int detect_block_frames = 5;
 
   // --- KLT (cv::calcOpticalFlowPyrLK on precomputed pyramids) -------------
-  /// Square KLT window side (odd). KLT's cost grows with its area (see
-  /// docs/tracker.md, Timing, for what 11 instead of 15 buys and costs).
-  int klt_window_px = 15;
+  /// Square KLT window side (even is fine: OpenCV centres it between pixels).
+  /// OpenCV's LK loops take 8 pixels of a row per SIMD step and the rest one
+  /// by one, so 16 costs less than 15 (docs/tracker.md, Timing).
+  int klt_window_px = 16;
   /// Side (odd) of the patches the appearance tests compare (ZNCC, birth
   /// alignment): independent of the KLT window so that the gates keep their
   /// statistics when the window shrinks for speed.

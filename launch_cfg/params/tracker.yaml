@@ -15,7 +15,7 @@ detect_border_px: 10
 detect_block_frames: 5      # candidates without a stereo match block their spot this many frames
 
 # Pyramidal KLT (pyramids built once per image, reused by every KLT call)
-klt_window_px: 15            # KLT cost grows with the window area
+klt_window_px: 16            # KLT cost grows with the window area; a multiple of 8 keeps OpenCV's LK loops in SIMD
 patch_window_px: 15          # patches of the appearance tests (ZNCC, birth alignment)
 pyramid_levels: 3
 klt_max_iterations: 30

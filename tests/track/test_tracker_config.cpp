@@ -79,7 +79,7 @@ TEST(TrackerConfig, UnknownKeyIsAnErrorNamingIt) {
 
 TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("fast_threshold: 0\n")), ConfigError);
-  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("klt_window_px: 14\n")), ConfigError);  // even
+  EXPECT_EQ(TrackerConfig::fromYaml(ConfigNode::parse("klt_window_px: 14\n")).klt_window_px, 14);  // KLT: even is fine
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("klt_coarse_epsilon: 0\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("patch_window_px: 14\n")), ConfigError);  // even
   EXPECT_EQ(TrackerConfig::fromYaml(ConfigNode::parse("patch_window_px: 9\n")).patch_window_px, 9);
