@@ -78,7 +78,7 @@ struct TrackerConfig {
   double klt_epsilon = 0.01;  ///< px, stop when the update is smaller
   /// The same on the coarse pyramid levels (px of that level): their result
   /// only seeds the next finer level, which refines it to klt_epsilon anyway.
-  double klt_coarse_epsilon = 0.1;
+  double klt_coarse_epsilon = 0.2;
   double klt_min_eig = 1e-4;           ///< OpenCV minEigThreshold: rejects flat patches
   bool forward_backward_check = true;  ///< track back cur->prev, reject if it does not return
   double forward_backward_px = 1.0;    ///< max |back-tracked - original| (px)

@@ -20,7 +20,7 @@ patch_window_px: 15          # patches of the appearance tests (ZNCC, birth alig
 pyramid_levels: 3
 klt_max_iterations: 30
 klt_epsilon: 0.01           # level 0
-klt_coarse_epsilon: 0.1     # levels 1 and up (px of that level)
+klt_coarse_epsilon: 0.2     # levels 1 and up (px of that level)
 klt_min_eig: 0.0001
 forward_backward_check: true
 forward_backward_px: 1.0
