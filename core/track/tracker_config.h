@@ -65,16 +65,20 @@ struct TrackerConfig {
   int detect_block_frames = 5;
 
   // --- KLT (cv::calcOpticalFlowPyrLK on precomputed pyramids) -------------
-  /// Square KLT window side (odd). KLT's cost grows with its area (see
-  /// docs/tracker.md, Timing, for what 11 instead of 15 buys and costs).
-  int klt_window_px = 15;
+  /// Square KLT window side (even is fine: OpenCV centres it between pixels).
+  /// OpenCV's LK loops take 8 pixels of a row per SIMD step and the rest one
+  /// by one, so 16 costs less than 15 (docs/tracker.md, Timing).
+  int klt_window_px = 16;
   /// Side (odd) of the patches the appearance tests compare (ZNCC, birth
   /// alignment): independent of the KLT window so that the gates keep their
   /// statistics when the window shrinks for speed.
   int patch_window_px = 15;
   int pyramid_levels = 3;  ///< max pyramid level (0 = no pyramid)
   int klt_max_iterations = 30;
-  double klt_epsilon = 0.01;           ///< px, stop when the update is smaller
+  double klt_epsilon = 0.01;  ///< px, stop when the update is smaller
+  /// The same on the coarse pyramid levels (px of that level): their result
+  /// only seeds the next finer level, which refines it to klt_epsilon anyway.
+  double klt_coarse_epsilon = 0.2;
   double klt_min_eig = 1e-4;           ///< OpenCV minEigThreshold: rejects flat patches
   bool forward_backward_check = true;  ///< track back cur->prev, reject if it does not return
   double forward_backward_px = 1.0;    ///< max |back-tracked - original| (px)

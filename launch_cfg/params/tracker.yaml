@@ -15,11 +15,12 @@ detect_border_px: 10
 detect_block_frames: 5      # candidates without a stereo match block their spot this many frames
 
 # Pyramidal KLT (pyramids built once per image, reused by every KLT call)
-klt_window_px: 15            # KLT cost grows with the window area
+klt_window_px: 16            # KLT cost grows with the window area; a multiple of 8 keeps OpenCV's LK loops in SIMD
 patch_window_px: 15          # patches of the appearance tests (ZNCC, birth alignment)
 pyramid_levels: 3
 klt_max_iterations: 30
-klt_epsilon: 0.01
+klt_epsilon: 0.01           # level 0
+klt_coarse_epsilon: 0.2     # levels 1 and up (px of that level)
 klt_min_eig: 0.0001
 forward_backward_check: true
 forward_backward_px: 1.0
