@@ -13,10 +13,9 @@
 # POSIX sh + awk only (no python: CI machines may not have it).
 set -eu
 
-# TEMPORARY: folders and files not yet documented; the test passes on the rest. Empty it (and delete this
-# comment) once they are documented. Entries are paths relative to the repository root; a folder excludes the
-# headers under it.
-EXCLUDE="core/track"
+# Headers exempt from the check (paths relative to the repository root; a folder excludes the headers under
+# it). Empty: every public core header is documented.
+EXCLUDE=""
 
 root=$(cd "$(dirname "$0")/.." && pwd)
 self=$(cd "$(dirname "$0")" && pwd)/$(basename "$0")

@@ -12,6 +12,7 @@
 
 namespace lmsckf::track {
 
+/// The detection grid over an image: rows x cols cells of cell_w x cell_h px.
 struct GridLayout {
   int rows = 1, cols = 1;
   double cell_w = 1.0, cell_h = 1.0;

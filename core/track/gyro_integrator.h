@@ -11,6 +11,8 @@
 
 namespace lmsckf::track {
 
+/// Owns a bounded copy of the recent gyro samples (at most `capacity`); integrate() fails across a hole longer
+/// than max_gap_s (s). Not thread-safe; samples in time order.
 class GyroIntegrator {
  public:
   GyroIntegrator(int capacity, double max_gap_s);

@@ -9,6 +9,8 @@
 
 namespace lmsckf::track {
 
+/// The tracker's one KLT (copies window, criteria, levels and min eigenvalue from the config); stateless
+/// between calls, so one instance may serve several phases. Not thread-safe (OpenCV scratch).
 class Klt {
  public:
   explicit Klt(const TrackerConfig& config);

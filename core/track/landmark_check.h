@@ -28,6 +28,7 @@
 
 namespace lmsckf::track {
 
+/// Gates of the landmark check, in px (the `landmark_check:` sub-map of the tracker config).
 struct LandmarkCheckOptions {
   double gate_cam0_px = 1.0;  ///< cam0 reprojection error above which a track is inconsistent
   /// cam1 reprojection error along the epipolar line (the disparity error)
@@ -55,6 +56,7 @@ struct LandmarkObservation {
   double depth_m = 0.0;  ///< cam0 depth from this frame's stereo; 0 = none (or too far to tell)
 };
 
+/// What the check says of one observation (residuals in px; -1 = not computed).
 struct LandmarkVerdict {
   bool checked = false;  ///< the track had a landmark and the pose was trusted
   bool cam0_consistent = true;
@@ -65,6 +67,7 @@ struct LandmarkVerdict {
   double predicted_depth_m = 0.0;        ///< the landmark's depth in the current cam0; 0 = no landmark
 };
 
+/// The check of one frame: a verdict per observation and whether the frame's pose was trusted.
 struct LandmarkCheckResult {
   std::vector<LandmarkVerdict> verdicts;  ///< one per observation, same order
   bool pose_trusted = false;
@@ -72,6 +75,8 @@ struct LandmarkCheckResult {
   double median_residual_px = -1.0;
 };
 
+/// Owns the landmarks of live stereo tracks (m, in the local frame O = cam0 at the first frame of the map) and checks
+/// the observations of each frame against them through a robust cam0 pose. Not thread-safe.
 class LandmarkCheck {
  public:
   /// p_C1 = R_C1_C0 p_C0 + t_C1_C0; f0_px, f1_px convert normalized residuals to pixels.

@@ -29,6 +29,7 @@ struct AlignTemplate {
 bool makeAlignTemplate(const cv::Mat& img, const cv::Point2f& p, int r, AlignTemplate& out, double min_variance = 1.0,
                        double min_eig = 1e-3);
 
+/// Outcome of one patch alignment (positions in px of the image aligned in).
 struct AlignResult {
   bool converged = false;  ///< the update fell below eps_px within max_iterations
   cv::Point2f p;           ///< aligned position (the start when not converged)

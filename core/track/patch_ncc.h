@@ -25,6 +25,8 @@ struct ZnccResult {
   double var_a = 0.0;
   double var_b = 0.0;
 };
+/// ZNCC of two patches of n floats (grey levels), with their variances; zncc = 0 when either variance is below
+/// min_variance (a flat patch matches nothing).
 ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_variance = 1.0);
 
 /// Variance factor of bilinear sampling at p: white noise of variance s^2 in

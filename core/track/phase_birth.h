@@ -19,6 +19,7 @@
 
 namespace lmsckf::track {
 
+/// Copies the calibration and the config; keeps no per-frame state between frames (the FrameContext carries it).
 class BirthPhase {
  public:
   BirthPhase(const StereoCalibration& calibration, const TrackerConfig& config);

@@ -12,6 +12,7 @@
 
 namespace lmsckf::track {
 
+/// Owns the LandmarkCheck (landmarks persist across frames); copies the calibration and the config.
 class LandmarkPhase {
  public:
   /// config.landmark_check holds the gates (its `enabled` is the caller's business).

@@ -24,6 +24,7 @@
 
 namespace lmsckf::track {
 
+/// Copies the calibration and the config; its KLT and ZNCC gate are its own. Not thread-safe.
 class StereoPhase {
  public:
   StereoPhase(const StereoCalibration& calibration, const TrackerConfig& config);

@@ -20,6 +20,7 @@
 
 namespace lmsckf::track {
 
+/// Copies the calibration and the config; the previous frame comes in the FrameContext. Not thread-safe.
 class TemporalPhase {
  public:
   TemporalPhase(const StereoCalibration& calibration, const TrackerConfig& config);

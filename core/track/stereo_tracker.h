@@ -38,6 +38,8 @@
 
 namespace lmsckf::track {
 
+/// The feature tracker: one call of track() per stereo pair in time order, runs the four phases and returns
+/// the FeatureFrame (normalized, undistorted coordinates). Owns its phases and tracks; not thread-safe.
 class StereoTracker {
  public:
   /// Copies calibration and config. Throws ConfigError for an invalid config,

@@ -37,10 +37,11 @@ struct Track {
   std::shared_ptr<const BirthPatch> birth_patch;
 };
 
-/// OpenCV / Eigen pixel conversions of the phases.
+/// OpenCV -> Eigen pixel position (px).
 inline Eigen::Vector2d toEigen(const cv::Point2f& p) {
   return Eigen::Vector2d(p.x, p.y);
 }
+/// Eigen -> OpenCV pixel position (px, rounded to float).
 inline cv::Point2f toCv(const Eigen::Vector2d& p) {
   return cv::Point2f(float(p.x()), float(p.y()));
 }

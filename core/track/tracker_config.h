@@ -67,8 +67,9 @@ struct TrackerConfig {
   // --- KLT (cv::calcOpticalFlowPyrLK on precomputed pyramids) -------------
   /// Square KLT window side (even is fine: OpenCV centres it between pixels).
   /// OpenCV's LK loops take 8 pixels of a row per SIMD step and the rest one
-  /// by one, so 16 costs less than 15 (docs/tracker.md, Timing).
-  int klt_window_px = 16;
+  /// by one, so 16 costs less than 15, but it cost ATE on the held-out twins
+  /// (docs/tracker.md, Speed): 15 stays the default.
+  int klt_window_px = 15;
   /// Side (odd) of the patches the appearance tests compare (ZNCC, birth
   /// alignment): independent of the KLT window so that the gates keep their
   /// statistics when the window shrinks for speed.
@@ -78,7 +79,8 @@ struct TrackerConfig {
   double klt_epsilon = 0.01;  ///< px, stop when the update is smaller
   /// The same on the coarse pyramid levels (px of that level): their result
   /// only seeds the next finer level, which refines it to klt_epsilon anyway.
-  double klt_coarse_epsilon = 0.2;
+  /// Default = klt_epsilon: a looser stop (0.1-0.2) is faster but changed results (docs/tracker.md, Speed).
+  double klt_coarse_epsilon = 0.01;
   double klt_min_eig = 1e-4;           ///< OpenCV minEigThreshold: rejects flat patches
   bool forward_backward_check = true;  ///< track back cur->prev, reject if it does not return
   double forward_backward_px = 1.0;    ///< max |back-tracked - original| (px)

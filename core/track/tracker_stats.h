@@ -7,6 +7,7 @@
 
 namespace lmsckf::track {
 
+/// Counters and timings of one tracked frame (the tracker's stats CSV has one row of these per frame).
 struct TrackerStats {
   int64_t t_ns = 0;
   uint64_t frame_index = 0;  ///< 0 for the first frame

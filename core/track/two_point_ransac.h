@@ -11,6 +11,7 @@
 
 namespace lmsckf::track {
 
+/// Options of the two-point RANSAC (thresholds in normalized image units: px / focal length).
 struct TwoPointRansacOptions {
   double threshold_norm = 2.0 / 450.0;      ///< distance to the epipolar line, normalized units
   double static_motion_norm = 0.5 / 450.0;  ///< median displacement below which the camera is "not translating"
@@ -18,6 +19,7 @@ struct TwoPointRansacOptions {
   double confidence = 0.995;
 };
 
+/// Inliers and the translation direction of one two-point RANSAC run.
 struct TwoPointRansacResult {
   std::vector<uint8_t> inlier;                      ///< one per correspondence
   Eigen::Vector3d t_dir = Eigen::Vector3d::Zero();  ///< translation direction (unit; zero when static)

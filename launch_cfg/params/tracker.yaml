@@ -15,12 +15,12 @@ detect_border_px: 10
 detect_block_frames: 5      # candidates without a stereo match block their spot this many frames
 
 # Pyramidal KLT (pyramids built once per image, reused by every KLT call)
-klt_window_px: 16            # KLT cost grows with the window area; a multiple of 8 keeps OpenCV's LK loops in SIMD
+klt_window_px: 15            # 16 is 0.78x the KLT cost (OpenCV's SIMD) but cost ATE held out: docs/tracker.md, Speed
 patch_window_px: 15          # patches of the appearance tests (ZNCC, birth alignment)
 pyramid_levels: 3
 klt_max_iterations: 30
 klt_epsilon: 0.01           # level 0
-klt_coarse_epsilon: 0.2     # levels 1 and up (px of that level)
+klt_coarse_epsilon: 0.01    # levels 1 and up (px of that level); 0.1-0.2 is faster, see docs/tracker.md, Speed
 klt_min_eig: 0.0001
 forward_backward_check: true
 forward_backward_px: 1.0
