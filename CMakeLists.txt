@@ -25,6 +25,8 @@ option(LMSCKF_BUILD_DDS "Build the IDL types, DDS support and components" ON)
 # components are matched by folder name). Empty: everything.
 set(LMSCKF_UNITS "" CACHE STRING "Only these folders (empty = all)")
 
+include(cmake/lmsckf_sanitize.cmake)  # LMSCKF_SANITIZE, LMSCKF_FUZZ
+
 # Warnings apply to our targets only (not to generated IDL code).
 add_library(lmsckf_warnings INTERFACE)
 target_compile_options(lmsckf_warnings INTERFACE -Wall -Wextra -Wpedantic

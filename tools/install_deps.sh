@@ -10,6 +10,7 @@ PKGS=(
   librosbag-storage-dev libsensor-msgs-dev
   libgtest-dev googletest libbenchmark-dev
   clang-format clang-tidy
+  clang libfuzzer-14-dev libclang-rt-14-dev
   iproute2 gnuplot-nox
 )
 

@@ -1,6 +1,8 @@
 #pragma once
 // The generated message types and their PubSubTypes, with a trait mapping a
 // message to its TypeSupport (used by the Writer/Reader templates).
+#include <fastcdr/exceptions/Exception.h>
+
 #include "builtin_interfaces/msg/TimePubSubTypes.h"
 #include "geometry_msgs/msg/PoseWithCovariancePubSubTypes.h"
 #include "geometry_msgs/msg/TwistWithCovariancePubSubTypes.h"
@@ -15,13 +17,33 @@
 
 namespace lmsckf::dds {
 
+/// A generated PubSubType whose deserialize() rejects every malformed payload
+/// instead of throwing. fastddsgen's deserialize() catches only
+/// NotEnoughMemoryException; fastcdr's BadParamException (an encapsulation
+/// byte that is neither CDR_BE nor CDR_LE, a bool that is not 0 or 1, ...)
+/// unwinds through DataReader::take_next_sample() into Fast DDS' listener
+/// thread and terminates the process: one malformed packet on a topic would
+/// kill the component (found by tests/fuzz, fuzz_dds_*). Returning false makes
+/// Fast DDS drop the sample.
+template <typename Generated>
+class CheckedPubSubType : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
+
 template <typename Msg>
 struct MsgTraits;
 
-#define LMSCKF_DDS_MESSAGE(NS, NAME)         \
-  template <>                                \
-  struct MsgTraits<NS::NAME> {               \
-    using PubSubType = NS::NAME##PubSubType; \
+#define LMSCKF_DDS_MESSAGE(NS, NAME)                            \
+  template <>                                                   \
+  struct MsgTraits<NS::NAME> {                                  \
+    using PubSubType = CheckedPubSubType<NS::NAME##PubSubType>; \
   };
 
 LMSCKF_DDS_MESSAGE(sensor_msgs::msg, Image)

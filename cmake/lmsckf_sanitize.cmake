@@ -1,0 +1,35 @@
+# Sanitizer and fuzzing builds (docs/quality.md). Both instrument every target
+# of the tree, so they are a build tree of their own, configured with clang:
+#   -DLMSCKF_SANITIZE=address,undefined   AddressSanitizer + UndefinedBehaviorSanitizer
+#   -DLMSCKF_SANITIZE=thread              ThreadSanitizer
+#   -DLMSCKF_FUZZ=ON                      libFuzzer targets in tests/fuzz (with address,undefined)
+# Every report halts the process (-fno-sanitize-recover=all): a finding fails
+# the test that met it instead of scrolling by in a log.
+set(LMSCKF_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined | thread (clang; empty = none)")
+option(LMSCKF_FUZZ "Build the libFuzzer targets of tests/fuzz (clang, needs LMSCKF_SANITIZE=address,undefined)" OFF)
+
+if(LMSCKF_SANITIZE OR LMSCKF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LMSCKF_SANITIZE / LMSCKF_FUZZ need clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+endif()
+
+if(LMSCKF_SANITIZE)
+  if(NOT LMSCKF_SANITIZE MATCHES "^(address,undefined|undefined,address|address|undefined|thread)$")
+    message(FATAL_ERROR "LMSCKF_SANITIZE=${LMSCKF_SANITIZE}: use address,undefined or thread")
+  endif()
+  # -fno-omit-frame-pointer and -g: readable stacks in the reports.
+  add_compile_options(-fsanitize=${LMSCKF_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${LMSCKF_SANITIZE})
+  message(STATUS "Sanitizers: ${LMSCKF_SANITIZE}")
+endif()
+
+if(LMSCKF_FUZZ)
+  if(NOT LMSCKF_SANITIZE MATCHES "address")
+    message(FATAL_ERROR "LMSCKF_FUZZ=ON needs -DLMSCKF_SANITIZE=address,undefined (a fuzzer without ASan misses most bugs)")
+  endif()
+  # Coverage feedback for libFuzzer in every library; only the fuzz targets
+  # link libFuzzer itself (-fsanitize=fuzzer), the tests keep gtest's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  message(STATUS "libFuzzer targets: tests/fuzz")
+endif()

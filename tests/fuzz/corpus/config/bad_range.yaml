@@ -1,0 +1,2 @@
+msckf:
+  max_cam_states: -3

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Runs the libFuzzer targets of build-asan/ (tools/sanitize.sh asan builds them;
+# docs/quality.md):
+#   tools/fuzz.sh                 every target for 20 s (CI)
+#   tools/fuzz.sh -t 60           every target for 60 s
+#   tools/fuzz.sh -n 1000000      every target for 1e6 inputs (the long run)
+#   tools/fuzz.sh -n 1000000 rosbag config    only these targets
+# The repository's seeds (tests/fuzz/corpus/<target>) are read, never
+# written: what a run adds goes to build-asan/fuzz/<target>/corpus, crash
+# inputs to build-asan/fuzz/<target>/ (crash-*, leak-*, timeout-*). A crash
+# fails the run; keep its input as tests/fuzz/regressions/<target>/reject_*
+# (or accept_*) once fixed: test_fuzz_regressions replays it in every build.
+# Targets run one after another on one core, at nice 10.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+secs=20
+runs=""
+while getopts "t:n:" o; do
+  case "$o" in
+    t) secs=$OPTARG ;;
+    n) runs=$OPTARG ;;
+    *)
+      echo "usage: tools/fuzz.sh [-t seconds | -n inputs] [target...]" >&2
+      exit 2
+      ;;
+  esac
+done
+shift $((OPTIND - 1))
+bin=build-asan/bin
+if [ $# -gt 0 ]; then
+  targets=("$@")
+else
+  mapfile -t targets < <(ls "$bin" 2> /dev/null | sed -n 's/^fuzz_\(.*\)$/\1/p' | grep -v '^make_seeds$' | sort)
+fi
+if [ ${#targets[@]} -eq 0 ]; then
+  echo "fuzz: no fuzz targets in $bin (run tools/sanitize.sh asan first)" >&2
+  exit 1
+fi
+supp=$PWD/tools/sanitizers
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+if [ -n "$runs" ]; then limit=(-runs="$runs"); else limit=(-max_total_time="$secs"); fi
+failed=()
+for t in "${targets[@]}"; do
+  work=build-asan/fuzz/$t
+  mkdir -p "$work/corpus"
+  start=$(date +%s)
+  # max_len: libFuzzer's default (the largest seed, at least 4 KiB); -rss_limit
+  # and -malloc_limit catch a reader that believes a length field and
+  # allocates gigabytes; -timeout catches a reader that loops.
+  extra=()
+  # rosbag_storage (Debian's, not instrumented) allocates whatever a record's
+  # length field says (up to 4 GiB) and then reads it: out-of-memory and
+  # timeouts inside it are a known third-party limitation (docs/quality.md),
+  # so this target runs in fork mode, which reports them and goes on; a crash
+  # or a sanitizer report still fails the run.
+  [ "$t" = rosbag ] && extra=(-fork=1 -ignore_ooms=1 -ignore_timeouts=1)
+  set +e
+  nice -n 10 "$bin/fuzz_$t" "${limit[@]}" "${extra[@]}" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 \
+    -print_final_stats=1 -artifact_prefix="$work/" "$work/corpus" "tests/fuzz/corpus/$t" > "$work/log.txt" 2>&1
+  rc=$?
+  set -e
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt" | tail -1)
+  [ -z "$execs" ] && execs=$(sed -n 's/^#\([0-9]*\).*/\1/p' "$work/log.txt" | tail -1)
+  cov=$(grep -o 'cov: [0-9]*' "$work/log.txt" | tail -1 || true)
+  echo "fuzz[$t]: ${execs:-?} inputs in $(($(date +%s) - start)) s, ${cov:-cov: ?}, exit $rc"
+  if [ $rc -ne 0 ]; then
+    failed+=("$t")
+    grep -E 'ERROR|SUMMARY|runtime error|Test unit written|==[0-9]+==' "$work/log.txt" | head -20 || true
+  fi
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz: FAILED: ${failed[*]} (logs and inputs in build-asan/fuzz/<target>/)"
+  exit 1
+fi
+echo "fuzz: ${#targets[@]} targets clean"
