@@ -108,7 +108,9 @@ CameraCalibration loadCameraCalibration(const std::string& sensor_yaml, const st
   cam.rate_hz = n["rate_hz"] ? required<double>(n, "rate_hz", sensor_yaml) : 20.0;
   if (!(cam.rate_hz > 0.0)) throw InputError(sensor_yaml, "rate_hz must be positive");
   const auto res = requiredNumbers(n, "resolution", 2, sensor_yaml);
-  if (res[0] < 1 || res[1] < 1) throw InputError(sensor_yaml, "resolution must be positive");
+  for (double r : res)
+    if (!(r >= 1 && r <= 32768 && r == std::floor(r)))
+      throw InputError(sensor_yaml, "resolution must be two whole numbers of pixels in [1, 32768]");
   const std::string model = n["camera_model"] ? required<std::string>(n, "camera_model", sensor_yaml) : "pinhole";
   if (model != "pinhole") throw InputError(sensor_yaml, "unsupported camera_model '" + model + "' (only pinhole)");
   const auto k = requiredNumbers(n, "intrinsics", 4, sensor_yaml);

@@ -68,6 +68,10 @@ double parseDouble(const std::string& field, const std::string& file, long line,
 
 int64_t parseSecondsToNs(const std::string& field, const std::string& file, long line, const char* column) {
   const double approx = parseDouble(field, file, line, column);  // validates the text
+  // int64 nanoseconds end at 9.22e9 s; the margin keeps s * 1e9 + fraction below it too.
+  if (!(std::fabs(approx) < 9.2e9))
+    throw InputError(file, line, std::string(column) + " '" + field + "' s is outside the int64 nanosecond range",
+                     InputFault::kMalformed);
   const size_t dot = field.find('.');
   const bool plain = field.find_first_of("eE") == std::string::npos && field[0] != '-';
   if (!plain || dot == std::string::npos) return static_cast<int64_t>(std::llround(approx * 1e9));

@@ -125,16 +125,27 @@ EurocDataset EurocDataset::open(const std::string& dir) {
   return d;
 }
 
+namespace {
+
+/// |a - b| without overflow (a CSV may hold any int64 stamp; the exact difference fits uint64).
+uint64_t absDiff(int64_t a, int64_t b) {
+  return a > b ? static_cast<uint64_t>(a) - static_cast<uint64_t>(b)
+               : static_cast<uint64_t>(b) - static_cast<uint64_t>(a);
+}
+
+}  // namespace
+
 std::vector<StereoEntry> EurocDataset::stereoPairs(int64_t tolerance_ns) const {
   std::vector<StereoEntry> out;
   out.reserve(cam0_.size());
+  const uint64_t tol = static_cast<uint64_t>(std::max<int64_t>(tolerance_ns, 0));
   size_t j = 0;
   for (const auto& left : cam0_) {
     StereoEntry e;
     e.t_ns = left.t_ns;
     e.cam0 = left;
-    while (j < cam1_.size() && cam1_[j].t_ns < left.t_ns - tolerance_ns) ++j;
-    if (j < cam1_.size() && std::llabs(cam1_[j].t_ns - left.t_ns) <= tolerance_ns) e.cam1 = cam1_[j];
+    while (j < cam1_.size() && cam1_[j].t_ns < left.t_ns && absDiff(cam1_[j].t_ns, left.t_ns) > tol) ++j;
+    if (j < cam1_.size() && absDiff(cam1_[j].t_ns, left.t_ns) <= tol) e.cam1 = cam1_[j];
     out.push_back(std::move(e));
   }
   return out;

@@ -138,8 +138,10 @@ bool calibration(const uint8_t* data, size_t size) {
     (void)c.model.project(Eigen::Vector3d(0.1, -0.2, 1.0));
     (void)c.model.unproject(Eigen::Vector2d(0.0, 0.0));
   });
-  const bool imu_ok = accepted([&] { (void)loadImuCalibration(file); });
-  return camera_ok || imu_ok;
+  // The IMU reader sees every input too (it must not crash), but a camera
+  // file is the stricter format: its verdict is the entry's.
+  (void)accepted([&] { (void)loadImuCalibration(file); });
+  return camera_ok;
 }
 
 bool config(const uint8_t* data, size_t size) {

@@ -21,7 +21,8 @@ bool groundTruth(const uint8_t* data, size_t size);
 /// cam0/data.csv (the image list) of an otherwise valid EuRoC folder through
 /// EurocDataset::open, stereo pairing and a stamps-only replay.
 bool imageList(const uint8_t* data, size_t size);
-/// A sensor.yaml through loadCameraCalibration and loadImuCalibration, then the camera model.
+/// A sensor.yaml through loadCameraCalibration (then the camera model) and
+/// loadImuCalibration; true when it is a valid camera calibration.
 bool calibration(const uint8_t* data, size_t size);
 /// A parameter file as the combined file (PipelineConfig::fromYaml: the
 /// pipeline, enhance, tracker, gyro_bias and msckf sections) and as each
