@@ -41,6 +41,8 @@ YAML::Node loadSensorYaml(const std::string& file) {
 
 template <typename T>
 T required(const YAML::Node& n, const std::string& key, const std::string& file) {
+  // operator[] on a scalar or a sequence throws YAML::BadSubscript: check the kind first.
+  if (!n.IsMap()) throw InputError(file, "expected a map holding key '" + key + "'");
   if (!n[key]) throw InputError(file, "missing key '" + key + "'");
   try {
     return n[key].as<T>();
