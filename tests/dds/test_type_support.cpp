@@ -33,11 +33,11 @@ SerializedPayload_t serialized(Msg msg) {
 }
 
 TEST(TypeSupport, BadEncapsulationIsRejectedNotThrown) {
-  // RTPS encapsulation: {0x00, 0x01 = CDR_LE}, options. 0x07 is no CDR kind;
+  // RTPS encapsulation: {0x00, 0x01 = CDR_LE}, options. 0x36 is no CDR kind;
   // a non-zero first byte is not CDR at all. Both made fastcdr throw
-  // BadParamException out of the generated deserialize().
+  // BadParamException out of the generated deserialize() (the fuzzers' inputs).
   for (const std::vector<uint8_t>& bytes :
-       {std::vector<uint8_t>{0x00, 0x07, 0x00, 0x00, 1, 2, 3, 4}, std::vector<uint8_t>{0x05, 0x01, 0x00, 0x00, 1, 2}}) {
+       {std::vector<uint8_t>{0x00, 0x36, 0x00, 0x00, 1, 2, 3, 4}, std::vector<uint8_t>{0x80, 0x01, 0x00, 0x00, 1, 2}}) {
     SerializedPayload_t p = payloadOf(bytes);
     sensor_msgs::msg::Imu imu;
     bool ok = true;
