@@ -22,19 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Runs `body`; the project's own rejection of bad input is a clean "no".
-template <typename F>
-bool accepted(F&& body) {
-  try {
-    body();
-    return true;
-  } catch (const InputError&) {
-    return false;
-  } catch (const ConfigError&) {
-    return false;
-  }
-}
-
 void removeScratch() {
   std::error_code ec;
   fs::remove_all(scratchDir(), ec);

@@ -12,7 +12,23 @@
 #include <string>
 #include <vector>
 
+#include "common/error.h"
+
 namespace lmsckf::fuzz {
+
+/// Runs `body`: true when it returns, false when it rejects the input with
+/// the project's own error; anything else propagates (a finding).
+template <typename F>
+bool accepted(F&& body) {
+  try {
+    body();
+    return true;
+  } catch (const InputError&) {
+    return false;
+  } catch (const ConfigError&) {
+    return false;
+  }
+}
 
 /// imu0/data.csv through ImuCsvReader (a rejected row is skipped, as the player does).
 bool imuCsv(const uint8_t* data, size_t size);

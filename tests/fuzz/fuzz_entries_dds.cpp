@@ -27,16 +27,6 @@ bool decode(const uint8_t* data, size_t size, Msg& msg) {
   return type.deserialize(&payload, &msg);
 }
 
-template <typename F>
-bool accepted(F&& body) {
-  try {
-    body();
-    return true;
-  } catch (const InputError&) {
-    return false;
-  }
-}
-
 void require(bool ok, const char* what) {
   if (!ok) throw std::logic_error(std::string("round trip changed the ") + what);
 }
