@@ -42,6 +42,8 @@ YAML::Node loadSensorYaml(const std::string& file) {
 
 template <typename T>
 T required(const YAML::Node& n, const std::string& key, const std::string& file) {
+  // operator[] on a scalar or a sequence throws YAML::BadSubscript: check the kind first.
+  if (!n.IsMap()) throw InputError(file, "expected a map holding key '" + key + "'");
   if (!n[key]) throw InputError(file, "missing key '" + key + "'");
   try {
     return n[key].as<T>();
@@ -98,7 +100,9 @@ CameraCalibration cameraFromNode(const YAML::Node& n, const std::string& source,
   cam.rate_hz = n["rate_hz"] ? required<double>(n, "rate_hz", source) : 20.0;
   if (!(cam.rate_hz > 0.0)) throw InputError(source, "rate_hz must be positive");
   const auto res = requiredNumbers(n, "resolution", 2, source);
-  if (res[0] < 1 || res[1] < 1) throw InputError(source, "resolution must be positive");
+  for (double r : res)
+    if (!(r >= 1 && r <= 32768 && r == std::floor(r)))
+      throw InputError(source, "resolution must be two whole numbers of pixels in [1, 32768]");
   const std::string model = n["camera_model"] ? required<std::string>(n, "camera_model", source) : "pinhole";
   if (model != "pinhole") throw InputError(source, "unsupported camera_model '" + model + "' (only pinhole)");
   const auto k = requiredNumbers(n, "intrinsics", 4, source);
