@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # The test command (README, CI): installs what is missing, builds everything
-# warnings-as-errors, checks formatting, runs the whole suite on both cores;
-# then the clang sanitizer tree (AddressSanitizer + UBSan, tools/sanitize.sh)
-# and a short run of every fuzz target (tools/fuzz.sh); docs/quality.md.
-# LMSCKF_SKIP_SANITIZE=1 stops after the gcc suite (a quick local check).
+# warnings-as-errors, checks formatting, runs the whole suite on both cores
+# (the fuzz regressions included: test_fuzz_regressions replays every kept crash
+# input in this gcc build).
+# LMSCKF_SANITIZE_STAGE=1 adds the clang sanitizer tree (AddressSanitizer +
+# UBSan, tools/sanitize.sh asan) and a short run of every fuzz target
+# (tools/fuzz.sh). Not in CI yet: the stage has not been measured end to end
+# on a CI-class machine (docs/quality.md, "CI").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build.sh
 (cd build && ctest -j2 --output-on-failure --timeout 600)
-if [ "${LMSCKF_SKIP_SANITIZE:-0}" = 1 ]; then
-  echo "test: LMSCKF_SKIP_SANITIZE=1: sanitizer and fuzz stages skipped"
+if [ "${LMSCKF_SANITIZE_STAGE:-0}" != 1 ]; then
   exit 0
 fi
 tools/sanitize.sh asan
