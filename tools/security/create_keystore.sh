@@ -90,15 +90,17 @@ status=/lmsckf/status
 raw="/cam0/image_raw /cam1/image_raw"
 enhanced="/cam0/image_enhanced /cam1/image_enhanced"
 odom="/lmsckf/odometry /lmsckf/odometry_imu"
+# The calibration on the graph (dds/calibration_topics.h): only the replay (or a driver) publishes it.
+calib="/cam0/camera_info /cam1/camera_info /tf_static /imu0/noise"
 enclave() { "$HERE/create_enclave.sh" "$KS" "$@" --days "$DAYS" > /dev/null; }
-enclave /lmsckf/replay --publish "$raw /imu0 $status" --subscribe "$status /lmsckf/frame_ack"
+enclave /lmsckf/replay --publish "$raw /imu0 $calib $status" --subscribe "$status /lmsckf/frame_ack"
 enclave /lmsckf/stereo_enhancer --publish "$enhanced $status" --subscribe "$raw"
-enclave /lmsckf/gyro_bias_corrector --publish "/lmsckf/gyro_bias /imu0/compensated $status" --subscribe "/imu0"
+enclave /lmsckf/gyro_bias_corrector --publish "/lmsckf/gyro_bias /imu0/compensated $status" --subscribe "/imu0 $calib"
 # Raw images too: the no-enhancer ablation graph feeds the tracker with them.
 enclave /lmsckf/feature_tracker --publish "/lmsckf/features $status" \
-  --subscribe "$raw $enhanced /imu0 /lmsckf/gyro_bias"
+  --subscribe "$raw $enhanced /imu0 /lmsckf/gyro_bias $calib"
 enclave /lmsckf/msckf_backend --publish "$odom /lmsckf/frame_ack $status" \
-  --subscribe "/lmsckf/features /imu0 /lmsckf/gyro_bias"
+  --subscribe "/lmsckf/features /imu0 /lmsckf/gyro_bias $calib"
 # The planner side: odometry (and, for --stages, the intermediate topics).
 enclave /lmsckf/odom_listener --publish "$status" \
   --subscribe "$odom $status /cam0/image_raw /cam0/image_enhanced /lmsckf/features"

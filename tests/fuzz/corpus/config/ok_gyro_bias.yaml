@@ -13,12 +13,16 @@ gyro_bias:
   gate_acc_norm_tol_mps2: 0.3
   gate_gyro_max_radps: 0.5
   gate_jerk_max_mps3: 5.0
-  # zero-rate (at rest) detector
+  # zero-rate update at rest; the rest detector is the one stillness detector (common/stillness.h)
   static_update: true
-  static_window_s: 0.5
-  static_gyro_std_max_radps: 0.12
-  static_acc_std_max_mps2: 1.5
-  static_tilt_change_max_rad: 0.004
+  stillness:                   # raw samples over 0.5 s; spreads = norms over the axes
+    window_s: 0.5
+    block_s: 0.0
+    max_acc_std_mps2: 2.6      # loose: rotor vibration passes
+    max_gyro_std_radps: 0.21
+    max_gyro_mean_radps: 0.0   # off: the mean rate is tested against the bias estimate instead
+    max_gravity_error_mps2: 0.0
+    max_tilt_change_rad: 0.004 # the strong test: gravity direction between the window halves
   static_rate_nsigma: 4.0
   static_rate_tol_radps: 0.003
   static_min_bias_sigma_radps: 0.0005   # zero-rate updates stop below this bias std

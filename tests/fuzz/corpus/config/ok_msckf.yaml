@@ -35,18 +35,43 @@ extrinsic_rotation_sigma_rad: 0.0175
 extrinsic_translation_sigma_m: 0.01
 
 # Static initialization from a detected still window
-still_window_s: 1.0
-still_block_s: 0.1
-still_max_acc_std_mps2: 0.15
-still_max_gyro_std_radps: 0.03
-still_max_gyro_mean_radps: 0.2
-still_max_gravity_error_mps2: 0.5
+stillness:                      # the one stillness detector (common/stillness.h)
+  window_s: 1.0
+  block_s: 0.1                  # spreads of 0.1 s block means: rotor vibration averages out
+  max_acc_std_mps2: 0.15
+  max_gyro_std_radps: 0.03
+  max_gyro_mean_radps: 0.2
+  max_gravity_error_mps2: 0.5
+  max_tilt_change_rad: 0.0      # off
 init_sigma_roll_pitch_rad: 0.01
 init_sigma_yaw_rad: 0.001
 init_sigma_position_m: 0.001
 init_sigma_velocity_mps: 0.05
 init_sigma_gyro_bias_radps: 0.005
 init_sigma_acc_bias_mps2: 0.05
+
+# Dynamic initialization in motion (stereo + IMU alignment over a short window; docs/msckf.md). Off: the
+# backend waits for a still window. Static initialization stays preferred when the platform is still.
+dynamic_init:
+  enabled: false
+  window_s: 1.0
+  min_frames: 12
+  min_features: 20
+  min_observations: 3
+  max_depth_m: 20.0
+  max_iterations: 10
+  outlier_sigma: 5.0
+  max_residual_rms: 2.0
+  max_gravity_error_mps2: 1.0
+  max_condition: 1.0e9
+  max_tilt_sigma_rad: 0.03
+  max_velocity_sigma_mps: 0.2
+  max_gyro_bias_sigma_radps: 0.02
+  acc_bias_prior_sigma_mps2: 0.1
+  min_acc_excitation_mps2: 0.05
+  max_still_speed_mps: 0.05
+  refuse_constant_velocity: false
+  covariance_scale: 4.0
 
 # Gyro-bias corrector (core/bias) fusion: off | initial | continuous
 gyro_bias_fusion: initial
