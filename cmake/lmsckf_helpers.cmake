@@ -42,9 +42,15 @@ function(lmsckf_gtest)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 300)
   endif()
+  # Whole graphs (labels graph, faults) never run beside each other under ctest -j: two of them that drew the
+  # same DDS domain would mix their streams and statuses (the other tests still run in parallel with them).
+  set(_lock "")
+  if(A_LABELS MATCHES "graph|faults")
+    set(_lock RESOURCE_LOCK dds_graph)
+  endif()
   include(GoogleTest)
   gtest_discover_tests(${A_NAME} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}")
+    PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}" ${_lock})
 endfunction()
 
 # The core must stay transport-free: no DDS header may appear under core/.
