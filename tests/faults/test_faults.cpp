@@ -400,6 +400,9 @@ class Faults : public ::testing::Test {
 
 /// ATE bound of the tests whose backend continues (measured without faults: docs/reliability.md).
 constexpr double kAteBoundM = 0.10;
+/// A replay killed and started again by hand leaves an IMU gap of about 1 s whose length depends on the wall
+/// clock of the restart: the online reset that follows gave 0.05-0.115 m over many runs. A divergence is metres.
+constexpr double kReplayRestartAteBoundM = 0.25;
 
 TEST_F(Faults, NoFaultBaseline) {
   startReplay({});
@@ -476,7 +479,7 @@ TEST_F(Faults, KillReplayAndStartItAgain) {
   // A sensor driver restarted by hand: it publishes from where the clip is 1 s later.
   startReplay({"--start", std::to_string(kFaultS + 1.0)});
   finish();
-  expectBackendContinuedWithAte(kAteBoundM);
+  expectBackendContinuedWithAte(kReplayRestartAteBoundM);
 }
 
 TEST_F(Faults, ReplayVanishesFor5s) {
