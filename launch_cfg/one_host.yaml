@@ -14,6 +14,8 @@ vars:
   calib: ""
   rate: realtime
   tum: /tmp/lmsckf_graph.tum
+  # Listener: exit after this many poses (0 = run until the graph stops).
+  count: "0"
 components:
   - name: stereo_enhancer
     exe: lmsckf_stereo_enhancer
@@ -33,7 +35,8 @@ components:
     restart: on-failure
   - name: odom_listener
     exe: lmsckf_odom_listener
-    args: [--tum, "${tum}"]
+    args: [--tum, "${tum}", --count, "${count}"]
+    restart: on-failure
   - name: replay
     exe: lmsckf_replay
     args: [--dataset, "${dataset}", --calib, "${calib}", --rate, "${rate}", --wait-for,

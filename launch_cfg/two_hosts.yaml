@@ -36,12 +36,13 @@ vars:
   tum: /tmp/lmsckf_graph.tum
   # Listener: exit after this many poses (0 = run until stopped).
   count: "0"
+  # The replay starts once these report ready (add a planner's status name).
+  wait_for: stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener
 components:
   - name: replay
     host: sensor
     exe: lmsckf_replay
-    args: [--dataset, "${dataset}", --calib, "${calib}", --rate, "${rate}", --wait-for,
-           "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener"]
+    args: [--dataset, "${dataset}", --calib, "${calib}", --rate, "${rate}", --wait-for, "${wait_for}"]
     ends_graph: true
   - name: stereo_enhancer
     host: sensor
@@ -69,3 +70,4 @@ components:
     host: estimator
     exe: lmsckf_odom_listener
     args: [--tum, "${tum}", --count, "${count}"]
+    restart: on-failure

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 
@@ -48,6 +49,12 @@ ComponentOptions ComponentOptions::parse(int argc, char** argv, const std::strin
       o.dds.keystore = value();
     } else if (a == "--enclave") {
       o.dds.enclave = value();
+    } else if (a == "--handshake-stall-s") {
+      const std::string v = value();
+      char* end = nullptr;
+      o.dds.handshake_stall_s = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(o.dds.handshake_stall_s >= 0.0))
+        throw InputError("--handshake-stall-s", "must be a number >= 0 (seconds; 0 = wait for ever), got '" + v + "'");
     } else if (a == "--best-effort") {
       o.best_effort = true;
     } else if (a == "--name") {
@@ -131,7 +138,8 @@ double RateMeter::hz(double window_s) const {
 }
 
 StatusReporter::StatusReporter(Participant& participant, const ComponentOptions& options)
-    : name_(options.name),
+    : participant_(participant),
+      name_(options.name),
       period_s_(options.status_period_s),
       writer_(participant, options.topic(topic::kStatus), StreamQos::estimate(1)) {
   details_["pid"] = std::to_string(getpid());
@@ -206,6 +214,22 @@ void StatusReporter::publish(bool alive) {
   writer_.write(s);
 }
 
+void StatusReporter::giveUpOnStalledHandshakes() const {
+  const std::vector<std::string> stalled = participant_.stalledHandshakes();
+  if (stalled.empty()) return;
+  // Fast DDS has no call to restart one handshake; a new process has a new
+  // participant and handshakes afresh. Nothing is lost: not ready yet means
+  // nothing was processed.
+  std::string names;
+  for (const auto& n : stalled) names += (names.empty() ? "" : ", ") + n;
+  std::fprintf(stderr,
+               "%s: DDS-Security handshake with %s not done after %.0f s while waiting for the graph (a Fast DDS "
+               "2.9 stall, docs/dds.md): exiting with %d so that lmsckf_launch starts this process again\n",
+               name_.c_str(), names.c_str(), participant_.config().handshake_stall_s, kExitHandshakeStalled);
+  std::fflush(stderr);
+  _exit(kExitHandshakeStalled);
+}
+
 void StatusReporter::loop() {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_));
@@ -226,6 +250,7 @@ void StatusReporter::loop() {
         state_ = "ready";
         dirty_ = true;
       }
+      if (!ready) giveUpOnStalledHandshakes();
     }
     const bool periodic = Clock::now() >= next_periodic;
     if (state_ == "starting" || (!dirty_ && !periodic)) continue;  // nothing announced / nothing due

@@ -5,9 +5,10 @@
 //   <component> [--params FILE] [--domain N] [--transport shm+udp|udp|shm]
 //               [--dds-profile FILE.xml] [--peer IPv4]... [--remap from:=to]...
 //               [--best-effort] [--name NAME] [--status-period S]
-//               [--keystore DIR [--enclave /lmsckf/NAME]]
+//               [--keystore DIR [--enclave /lmsckf/NAME] [--handshake-stall-s S]]
 // --keystore turns DDS-Security on (dds/security.h); the enclave defaults to
-// /lmsckf/<name>. As in ROS 2, ROS_SECURITY_ENABLE=true with
+// /lmsckf/<name>; --handshake-stall-s (15; 0 = never) is how long a component
+// that is not ready waits for a stalled handshake before it exits (75). As in ROS 2, ROS_SECURITY_ENABLE=true with
 // ROS_SECURITY_KEYSTORE=DIR in the environment does the same.
 #include <atomic>
 #include <chrono>
@@ -63,6 +64,11 @@ bool waitUntilOrShutdown(const std::function<bool()>& done);
 /// the launcher).
 int processRestarts();
 
+/// Exit code of a component that gave up waiting for a stalled DDS-Security
+/// handshake (StatusReporter, dds/peer_monitor.h); the launcher's
+/// `restart: on-failure` starts it again.
+constexpr int kExitHandshakeStalled = 75;
+
 /// Rate over a sliding window of the last `window_s` seconds.
 class RateMeter {
  public:
@@ -92,13 +98,18 @@ class StatusReporter {
   /// While the state is "waiting", `check` is polled every 50 ms; once it
   /// holds (every reader/writer of the data path matched) the state becomes
   /// "ready". Lossless replay waits for "ready" before publishing anything.
+  /// While not ready, a DDS-Security handshake stalled for
+  /// ParticipantConfig::handshake_stall_s ends the process with
+  /// kExitHandshakeStalled (a message on stderr names the peers).
   void setReadyCheck(std::function<bool()> check);
   void stop();
 
  private:
   void publish(bool alive);
   void loop();
+  void giveUpOnStalledHandshakes() const;
 
+  Participant& participant_;
   std::string name_;
   double period_s_;
   Writer<lmsckf_msgs::msg::ComponentStatus> writer_;

@@ -47,6 +47,7 @@ ParticipantConfig ParticipantConfig::fromYaml(const ConfigNode& node) {
   node.read("initial_peers", c.initial_peers);
   node.read("keystore", c.keystore);
   node.read("enclave", c.enclave);
+  node.readInRange("handshake_stall_s", c.handshake_stall_s, 0.0, 3600.0);
   node.finish();
   return c;
 }
@@ -96,6 +97,10 @@ Participant::Participant(const ParticipantConfig& config) : config_(config) {
   // Without this, get_default_participant_qos() ignores
   // FASTRTPS_DEFAULT_PROFILES_FILE (measured, see fastdds.md).
   factory->load_profiles();
+  // Discovery callbacks ignore the status mask; none() keeps every entity
+  // status with the entity's own listener.
+  monitor_ = std::make_unique<PeerMonitor>(config.name, PeerMonitor::traceRequestedByEnvironment());
+  fdds::DomainParticipantListener* listener = monitor_.get();
   const bool xml = !config.profile_file.empty() || std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") != nullptr;
   if (!config.keystore.empty()) {
     if (xml)
@@ -107,16 +112,19 @@ Participant::Participant(const ParticipantConfig& config) : config_(config) {
     validateEnclave(enclave);
     fdds::DomainParticipantQos qos = measuredQos(config);
     addSecurityProperties(enclave, qos);
-    participant_ = factory->create_participant(config.domain_id, qos);
+    participant_ = factory->create_participant(config.domain_id, qos, listener, fdds::StatusMask::none());
     if (participant_ == nullptr)
       throw std::runtime_error("Fast DDS refused the DDS-Security configuration of enclave " + enclave.dir +
                                " on domain " + std::to_string(config.domain_id) + " (its log above says why)");
   } else if (xml && !config.profile_name.empty()) {
-    participant_ = factory->create_participant_with_profile(config.domain_id, config.profile_name);
+    participant_ = factory->create_participant_with_profile(config.domain_id, config.profile_name, listener,
+                                                            fdds::StatusMask::none());
   } else if (xml) {
-    participant_ = factory->create_participant(config.domain_id, factory->get_default_participant_qos());
+    participant_ = factory->create_participant(config.domain_id, factory->get_default_participant_qos(), listener,
+                                               fdds::StatusMask::none());
   } else {
-    participant_ = factory->create_participant(config.domain_id, measuredQos(config));
+    participant_ =
+        factory->create_participant(config.domain_id, measuredQos(config), listener, fdds::StatusMask::none());
   }
   if (participant_ == nullptr)
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(config.domain_id));
@@ -150,6 +158,12 @@ fdds::Topic* Participant::topic(const std::string& dds_name, fdds::TypeSupport t
   fdds::Topic* t = participant_->create_topic(dds_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   if (t == nullptr) throw std::runtime_error("cannot create DDS topic " + dds_name);
   return t;
+}
+
+std::vector<std::string> Participant::stalledHandshakes() const {
+  if (config_.keystore.empty() || config_.handshake_stall_s <= 0.0) return {};
+  return monitor_->stalled(std::chrono::duration_cast<PeerMonitor::Clock::duration>(
+      std::chrono::duration<double>(config_.handshake_stall_s)));
 }
 
 }  // namespace lmsckf::dds

@@ -9,11 +9,13 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "common/config.h"
+#include "dds/peer_monitor.h"
 
 namespace lmsckf::dds {
 
@@ -44,9 +46,14 @@ struct ParticipantConfig {
   /// participant's enclave in it ("/lmsckf/replay"); "" keystore = off.
   std::string keystore;
   std::string enclave;
+  /// With a keystore: a component that is not ready while a peer it
+  /// discovered stayed unauthenticated this long gives up and exits (the
+  /// launcher starts it again): dds/peer_monitor.h. 0 = wait for ever.
+  double handshake_stall_s = 15.0;
 
   /// Keys: domain_id, name, transport, shm_segment_bytes, udp_buffer_bytes,
-  /// profile_file, profile_name, initial_peers, keystore, enclave.
+  /// profile_file, profile_name, initial_peers, keystore, enclave,
+  /// handshake_stall_s.
   static ParticipantConfig fromYaml(const ConfigNode& node);
 };
 
@@ -66,9 +73,13 @@ class Participant {
   /// Finds or creates the DDS topic `dds_name` (already "rt/..."), registering
   /// the type on first use. Throws std::runtime_error on failure.
   fdds::Topic* topic(const std::string& dds_name, fdds::TypeSupport type);
+  /// With DDS-Security on: peers discovered `handshake_stall_s` ago or more
+  /// and still not authenticated (empty without a keystore or with 0).
+  std::vector<std::string> stalledHandshakes() const;
 
  private:
   ParticipantConfig config_;
+  std::unique_ptr<PeerMonitor> monitor_;  ///< outlives participant_
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

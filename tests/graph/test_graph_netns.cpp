@@ -314,21 +314,32 @@ TEST_F(GraphTwoHosts, SecureGraphMatchesLmsckfRunAndPutsNoPlaintextOdometryOnThe
   const std::string why = capture.start(net_->estimator(), TwoHostNetwork::kEstimatorIf);
   ASSERT_TRUE(why.empty()) << why;
   // A planner on the sensor host: the odometry must cross the veth to reach it
-  // (UDP only: its /dev/shm is not the sensor launcher's).
+  // (UDP only: its /dev/shm is not the sensor launcher's). In its own
+  // launcher, restarted if its handshake with the backend stalls
+  // (dds/peer_monitor.h); the replay waits for it too.
   const std::string remote_tum = (dir_ / "sensor_listener.tum").string();
-  Child remote = spawnCommand(
-      TwoHostNetwork::inSide(net_->sensor(), (dir_ / "listener.shm_dev").string(),
-                             {kBin + "/lmsckf_odom_listener", "--domain", "7", "--transport", "udp", "--keystore",
-                              keystore, "--enclave", "/lmsckf/odom_listener", "--name", "sensor_listener", "--tum",
-                              remote_tum, "--count", std::to_string(expected.size()), "--quiet"}),
-      (dir_ / "sensor_listener.log").string());
+  const std::string planner_graph = (dir_ / "sensor_listener.yaml").string();
+  {
+    std::ofstream y(planner_graph);
+    y << "domain_id: 7\ntransport: udp\nkeystore: " << keystore
+      << "\ncomponents:\n  - name: sensor_listener\n    exe: lmsckf_odom_listener\n"
+         "    enclave: /lmsckf/odom_listener\n    restart: on-failure\n    args: [--tum, "
+      << remote_tum << ", --count, \"" << expected.size() << "\", --quiet]\n";
+  }
+  Child remote = spawnCommand(TwoHostNetwork::inSide(net_->sensor(), (dir_ / "listener.shm_dev").string(),
+                                                     {kBin + "/lmsckf_launch", planner_graph}),
+                              (dir_ / "sensor_listener.log").string());
   const std::string got = (dir_ / "graph.tum").string();
   sides_.push_back(startSide(net_->estimator(), "estimator",
                              {"keystore=" + keystore, "calib=" + clip_, "tum=" + got,
                               "count=" + std::to_string(expected.size()), "max_wait_ms=1000"},
                              "two_hosts_secure.yaml"));
-  sides_.push_back(startSide(net_->sensor(), "sensor", {"keystore=" + keystore, "dataset=" + clip_, "rate=lossless"},
-                             "two_hosts_secure.yaml"));
+  sides_.push_back(
+      startSide(net_->sensor(), "sensor",
+                {"keystore=" + keystore, "dataset=" + clip_, "rate=lossless",
+                 "wait_for=stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener,"
+                 "sensor_listener"},
+                "two_hosts_secure.yaml"));
   const std::string sensor_log = (dir_ / "sensor.log").string(), estimator_log = (dir_ / "estimator.log").string();
   EXPECT_EQ(reap(sides_[1], 150s), 0) << slurp(sensor_log);
   EXPECT_EQ(reap(sides_[0], 30s), 0) << slurp(estimator_log);

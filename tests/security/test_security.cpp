@@ -157,10 +157,13 @@ TEST_F(SecureGraph, LosslessReplayMatchesThePlainTrajectoryAndOutsidersGetNothin
   });
 
   const std::string got = (dir_ / "graph.tum").string();
-  children_.push_back(spawn("lmsckf_odom_listener",
-                            {"--domain", domain_, "--keystore", keystore_, "--tum", got, "--count",
-                             std::to_string(expected.size()), "--quiet"},
-                            log("odom_listener")));
+  // The planner side in its own launcher (as on another host): restarted if
+  // its handshake with the backend stalls (dds/peer_monitor.h).
+  children_.push_back(
+      spawn("lmsckf_launch",
+            {kSrc + "/launch_cfg/one_host_secure.yaml", "--domain", domain_, "--only", "odom_listener", "--set",
+             "keystore=" + keystore_, "--set", "tum=" + got, "--set", "count=" + std::to_string(expected.size())},
+            log("odom_listener")));
   const Child graph = spawn("lmsckf_launch",
                             {kSrc + "/launch_cfg/one_host_secure.yaml", "--domain", domain_, "--only",
                              "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,replay", "--set",

@@ -59,7 +59,8 @@ int run(int argc, char** argv) {
 
   std::ofstream tum;
   if (!tum_file.empty()) {
-    tum.open(tum_file);
+    // Restarted by the launcher: the poses of the earlier run stay in the file.
+    tum.open(tum_file, ldds::processRestarts() > 0 ? std::ios::out | std::ios::app : std::ios::out | std::ios::trunc);
     if (!tum) throw lmsckf::InputError(tum_file, "cannot open for writing");
     tum << std::fixed << std::setprecision(9);
   }

@@ -168,7 +168,18 @@ int run(int argc, char** argv) {
       }
       return true;
     });
-    if (!ok) throw std::runtime_error("components not ready within 60 s (check the domain id and that they run)");
+    if (!ok) {
+      std::string missing;
+      for (const auto& n : wait_for) {
+        const auto it = states.find(n);
+        if (it == states.end())
+          missing += " " + n + " (never heard from)";
+        else if (it->second.rfind("waiting", 0) == 0 || it->second == "starting" || it->second == "stopped")
+          missing += " " + n + " (" + it->second + ")";
+      }
+      throw std::runtime_error("components not ready within 60 s:" + missing +
+                               " (check the domain id, that they run, and with a keystore their permissions)");
+    }
     if (lossless && !acks.waitForMatched(1, std::chrono::seconds(10)))
       throw std::runtime_error("no frame_ack writer matched (is msckf_backend running?)");
     // A component reports ready when its readers have matched our writers;
