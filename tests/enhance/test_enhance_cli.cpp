@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
@@ -55,6 +56,32 @@ TEST(EnhanceCli, EnhancesAFileAndAStereoFolder) {
   EXPECT_NE(text.find("applied: bypass="), std::string::npos) << text;  // bright frames: auto bypasses
   EXPECT_EQ(std::distance(fs::directory_iterator(tmp / "l"), fs::directory_iterator{}), static_cast<long>(left.size()));
   fs::remove_all(tmp);
+}
+
+TEST(EnhanceCli, StatsCsvHasOneRowPerPairWithTheDecision) {
+  Cli cli;
+  if (!cli.present()) GTEST_SKIP() << "lmsckf_enhance not built";
+  const auto left = lmsckf::test::excerptImages(0);
+  ASSERT_FALSE(left.empty());
+  const std::string dir0 = fs::path(left[0]).parent_path().string();
+  const std::string dir1 = fs::path(lmsckf::test::excerptImages(1)[0]).parent_path().string();
+  const fs::path csv = fs::temp_directory_path() / ("lmsckf_enhance_stats_" + std::to_string(::getpid()) + ".csv");
+  std::string text;
+  ASSERT_EQ(cli.run("--in " + dir0 + " --in1 " + dir1 + " --mode noise_aware --stats-csv " + csv.string(), &text), 0)
+      << text;
+  std::ifstream in(csv);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line.rfind("file,applied,decision,mean_grey,", 0), 0u) << line;
+  size_t rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_NE(line.find(",bypass,not_dark,"), std::string::npos) << line;  // bright real frames pass through
+  }
+  EXPECT_EQ(rows, left.size());
+  fs::remove(csv);
+  EXPECT_EQ(cli.run("--in " + dir0 + " --stats-csv /nonexistent/dir/s.csv", &text), 1);
+  EXPECT_NE(text.find("--stats-csv"), std::string::npos) << text;
 }
 
 TEST(EnhanceCli, EvalPrintsTheTableRows) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
@@ -33,7 +34,7 @@ namespace {
 void usage() {
   std::cerr << "usage:\n"
                "  lmsckf_enhance --in FILE|DIR --out FILE|DIR [--in1 DIR --out1 DIR] [--config FILE] [--mode M]\n"
-               "                 [--d0 X] [--darken GAIN,SIGMA[,SEED[,SHOT]]] [--timing]\n"
+               "                 [--d0 X] [--darken GAIN,SIGMA[,SEED[,SHOT]]] [--timing] [--stats-csv FILE]\n"
                "  lmsckf_enhance --eval --in FILE|DIR [--in ...] [--ref FILE] [--config FILE] [--d0 X]\n"
                "                 [--median-target M] [--fast-threshold T] [--crop N] [--mask-blue] [--darken "
                "GAIN,SIGMA[,SEED]]\n"
@@ -44,6 +45,8 @@ void usage() {
                "  --darken g,s[,seed[,k]]  simulated dark sensor: out = round(g I + N(0, s^2 + k g I)), clamped\n"
                "                  (read noise s, shot noise k grey levels per electron; seed default 1)\n"
                "  --timing        print CPU time per call and, for --mode auto, the time combined would take\n"
+               "  --stats-csv F   one row of the enhancer's statistics per image or pair (decision, mean grey, SNR,\n"
+               "                  noise in / out, blur, clip limit)\n"
                "  --eval          Table 1 (FAST corners, real share) and Table 2 (MSE/PSNR/SSIM vs --ref) rows;\n"
                "                  without --ref the undarkened input is the reference (needs --darken)\n"
                "  --crop N        drop N pixels on every side before evaluating (memorial's blue border)\n"
@@ -101,7 +104,7 @@ void writeImage(const fs::path& p, const cv::Mat& img) {
 
 struct Args {
   std::vector<std::string> in;
-  std::string in1, out, out1, config, mode, ref, side_by_side;
+  std::string in1, out, out1, config, mode, ref, side_by_side, stats_csv;
   double d0 = -1, median_target = -1;
   int fast_threshold = 20, crop = 0, sbs_width = 376;
   bool eval = false, timing = false, mask_blue = false, reference_path = true, stats = false;
@@ -124,6 +127,12 @@ int runProcess(const Args& a, const EnhanceConfig& cfg) {
   StereoEnhancer combined(combined_cfg);
   std::map<std::string, int> applied;
   std::vector<double> cpu_ms, cpu_combined_ms;
+  std::ofstream csv;
+  if (!a.stats_csv.empty()) {
+    csv.open(a.stats_csv);
+    if (!csv) throw InputError("--stats-csv", "cannot write " + a.stats_csv);
+    csv << "file,applied,decision,mean_grey,dark,snr,noise_sigma_in,noise_sigma_out,denoise_sigma_px,clip_limit\n";
+  }
   for (size_t i = 0; i < left.size(); ++i) {
     StereoImages in;
     in.t_ns = static_cast<int64_t>(i);
@@ -139,7 +148,12 @@ int runProcess(const Args& a, const EnhanceConfig& cfg) {
     const double t0 = threadCpuMs();
     const StereoImages out = enhancer.process(in);
     cpu_ms.push_back(threadCpuMs() - t0);
-    ++applied[toString(enhancer.lastStats().applied)];
+    const EnhanceStats& st = enhancer.lastStats();
+    ++applied[toString(st.applied)];
+    if (csv.is_open())
+      csv << left[i].filename().string() << ',' << toString(st.applied) << ',' << toString(st.decision) << ','
+          << st.mean_grey << ',' << (st.dark ? 1 : 0) << ',' << st.snr << ',' << st.noise_sigma_in << ','
+          << st.noise_sigma_out << ',' << st.denoise_sigma_px << ',' << st.clip_limit << '\n';
     if (a.timing && cfg.mode == Mode::kAuto) {
       const double t1 = threadCpuMs();
       combined.process(in);
@@ -313,6 +327,8 @@ int main(int argc, char** argv) {
         a.darken = true;
       } else if (k == "--eval")
         a.eval = true;
+      else if (k == "--stats-csv")
+        a.stats_csv = value();
       else if (k == "--timing")
         a.timing = true;
       else if (k == "--mask-blue")
