@@ -57,9 +57,15 @@ for v in raw enhanced; do
   "$bin/lmsckf_eval" --est "$out/run_$v.tum" --gt "$data" --name "run_$v" --align posyaw > "$out/eval_$v.txt" 2>&1 || true
 done
 # Per level: frames whose light is within 2 % of a level (ramps excluded).
-python3 - "$out" "$name" <<'PY'
+python3 - "$out" "$name" "$lp" <<'PY'
 import sys, csv, re, os, math
-out, name = sys.argv[1], sys.argv[2]
+out, name, lp = sys.argv[1], sys.argv[2], sys.argv[3]
+# Raw mean grey of cam0 per frame (the generator's light_profile.csv), to say how dark a level really is.
+grey = {}
+for l in open(lp):
+    if not l.startswith('#'):
+        f = l.strip().split(',')
+        if len(f) >= 3: grey[f[0]] = float(f[2])
 def rows(f):
     with open(f) as h:
         r = csv.reader(l for l in h if not l.startswith('#'))
@@ -85,14 +91,16 @@ for v in ('raw', 'enhanced'):
         obs = sum(int(x[0]['observations']) + int(x[0]['stereo']) for x in fr)
         bad = sum(int(x[0]['bad_cam0']) + int(x[0]['bad_cam1']) for x in fr)
         noise = [float(x[1]['noise_sigma_cam0']) for x in fr if x[1]]
+        g = [grey[x[0]['t_ns']] for x in fr if x[0]['t_ns'] in grey]
         st.sort()
-        res.append((L, v, len(fr), sum(st) / len(st), st[len(st) // 10], 100.0 * bad / max(obs, 1), sum(noise) / len(noise), ate))
+        res.append((L, v, len(fr), sum(st) / len(st), st[len(st) // 10], 100.0 * bad / max(obs, 1), sum(noise) / len(noise), ate,
+                    sum(g) / len(g) if g else float('nan')))
 res.sort(key=lambda r: (-r[0], r[1]))
 with open(f'{out}/sweep.csv', 'w') as f:
-    f.write('light,variant,frames,stereo_mean,stereo_p10,outlier_obs_pct,noise_sigma_cam0,ate_rmse_m\n')
-    for r in res: f.write('%.4f,%s,%d,%.1f,%d,%.3f,%.2f,%s\n' % r)
-print(f'### {name}\n\n| light | variant | frames | stereo features (mean / p10) | outlier observations | noise sigma (grey) |\n|---:|---|---:|---:|---:|---:|')
-for r in res: print('| %.0f %% | %s | %d | %.1f / %d | %.2f %% | %.1f |' % (r[0] * 100, r[1], r[2], r[3], r[4], r[5], r[6]))
+    f.write('light,variant,frames,stereo_mean,stereo_p10,outlier_obs_pct,noise_sigma_cam0,ate_rmse_m,raw_mean_grey\n')
+    for r in res: f.write('%.4f,%s,%d,%.1f,%d,%.3f,%.2f,%s,%.1f\n' % r)
+print(f'### {name}\n\n| light | raw mean grey | variant | frames | stereo features (mean / p10) | outlier observations | noise sigma (grey) |\n|---:|---:|---|---:|---:|---:|---:|')
+for r in res: print('| %.0f %% | %.1f | %s | %d | %.1f / %d | %.2f %% | %.1f |' % (r[0] * 100, r[8], r[1], r[2], r[3], r[4], r[5], r[6]))
 for v in ('raw', 'enhanced'):
     s = open(f'{out}/track_{v}.log').read()
     m = re.search(r'tracks with >= 2 checked observations: (\d+), RMS reprojection error > [0-9.]+ px: \d+ \(([0-9.e+-]+) %\)', s)
