@@ -250,7 +250,18 @@ void StatusReporter::loop() {
         state_ = "ready";
         dirty_ = true;
       }
-      if (!ready) giveUpOnStalledHandshakes();
+    }
+    // Until it was first ready (waiting for the calibration, for its peers):
+    // a stalled handshake may be why; after that a stall with, say, a late
+    // planner must not end a running component.
+    if (state_ == "starting" || state_.rfind("waiting", 0) == 0) {
+      if (!was_ready_) {
+        lock.unlock();
+        giveUpOnStalledHandshakes();
+        lock.lock();
+      }
+    } else {
+      was_ready_ = true;
     }
     const bool periodic = Clock::now() >= next_periodic;
     if (state_ == "starting" || (!dirty_ && !periodic)) continue;  // nothing announced / nothing due

@@ -98,7 +98,8 @@ class StatusReporter {
   /// While the state is "waiting", `check` is polled every 50 ms; once it
   /// holds (every reader/writer of the data path matched) the state becomes
   /// "ready". Lossless replay waits for "ready" before publishing anything.
-  /// While not ready, a DDS-Security handshake stalled for
+  /// Until first ready (also while waiting for the calibration), a
+  /// DDS-Security handshake stalled for
   /// ParticipantConfig::handshake_stall_s ends the process with
   /// kExitHandshakeStalled (a message on stderr names the peers).
   void setReadyCheck(std::function<bool()> check);
@@ -122,6 +123,7 @@ class StatusReporter {
   std::function<bool()> ready_check_;
   bool stop_ = false;
   bool dirty_ = false;  // nothing is published before the first setState()
+  bool was_ready_ = false;
   std::thread thread_;
 };
 

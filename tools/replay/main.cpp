@@ -81,6 +81,9 @@ double parseSeconds(const std::string& flag, const std::string& v) {
 int run(int argc, char** argv) {
   ldds::blockShutdownSignals();
   ldds::ComponentOptions opt = ldds::ComponentOptions::parse(argc, argv, "replay");
+  // The replay ends the graph and is not restarted: of a stalled handshake
+  // with it, the other side (waiting for its data) gives up and restarts.
+  opt.dds.handshake_stall_s = 0.0;
   const std::string dataset_dir = ldds::takeOption(opt.extra, "--dataset", "");
   const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
   const std::string rate = ldds::takeOption(opt.extra, "--rate", "realtime");
