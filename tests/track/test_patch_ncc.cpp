@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "synthetic_rig.h"
@@ -21,6 +22,32 @@ TEST(PatchNcc, BilinearSampleAndBorder) {
   EXPECT_FALSE(samplePatch(img, cv::Point2f(0.5f, 5.f), 1, p.data()));   // would read column -1
   EXPECT_FALSE(samplePatch(img, cv::Point2f(18.5f, 5.f), 1, p.data()));  // would read column 20
   EXPECT_TRUE(samplePatch(img, cv::Point2f(1.f, 1.f), 1, p.data()));
+}
+
+TEST(PatchNcc, SampleEqualsTheScalarFormulaBitForBitUpToTheImageEdge) {
+  // The vectorised rows must give exactly w00 a + w01 b + w10 c + w11 d, summed in that order, for every
+  // radius (also those below one SIMD group) and at the last position that fits, where a wider read would
+  // leave the image.
+  const cv::Mat tex = lmsckf::test::proceduralTexture(40, 30, 11);
+  for (int r = 1; r <= 9; ++r) {
+    const int side = 2 * r + 1;
+    std::vector<float> got(size_t(side * side));
+    for (const cv::Point2f p : {cv::Point2f(float(r) + 0.37f, float(r) + 0.81f), cv::Point2f(20.5f, 14.25f),
+                                cv::Point2f(float(tex.cols - r - 2) + 0.99f, float(tex.rows - r - 2) + 0.5f)}) {
+      ASSERT_TRUE(samplePatch(tex, p, r, got.data())) << "r " << r << " at " << p;
+      const int x0 = int(std::floor(p.x)), y0 = int(std::floor(p.y));
+      const float ax = p.x - float(x0), ay = p.y - float(y0);
+      const float w00 = (1.f - ax) * (1.f - ay), w01 = ax * (1.f - ay), w10 = (1.f - ax) * ay, w11 = ax * ay;
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+          const auto at = [&](int v, int u) { return float(tex.at<uint8_t>(v, u)); };
+          const int u = x0 + dx, v = y0 + dy;
+          const float want = w00 * at(v, u) + w01 * at(v, u + 1) + w10 * at(v + 1, u) + w11 * at(v + 1, u + 1);
+          ASSERT_EQ(got[size_t((dy + r) * side + dx + r)], want) << "r " << r << " at " << p << " dx " << dx;
+        }
+    }
+    EXPECT_FALSE(samplePatch(tex, cv::Point2f(float(tex.cols - r - 1), 10.f), r, got.data())) << r;
+  }
 }
 
 TEST(PatchNcc, GainInvariantAndSeparatesShiftedTexture) {
