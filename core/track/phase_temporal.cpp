@@ -97,11 +97,9 @@ void TemporalPhase::run(const PreviousFrame& prev_frame, FrameContext& ctx, std:
       back[k] = p_prev[keep[k]];
     }
     std::vector<uchar> st2;
-    // Seeded at the original position, a correct track returns within a pixel,
-    // well inside level 0's window: the full-resolution level alone decides
-    // (a coarser level only refines positions this test then throws away),
-    // and a wrong track fails to come back anyway.
-    klt_.track(ctx.pyr0, *prev_pyr, fwd, back, st2, 0);
+    // Seeded at the original position, a correct track returns within a pixel:
+    // one pyramid level suffices, and a wrong one fails to come back anyway.
+    klt_.track(ctx.pyr0, *prev_pyr, fwd, back, st2, klt_.refineLevels());
     std::vector<size_t> kept2;
     kept2.reserve(keep.size());
     const double thr2 = config_.forward_backward_px * config_.forward_backward_px;
