@@ -31,7 +31,8 @@ StereoTracker::StereoTracker(const StereoCalibration& calibration, const Tracker
       klt_(config_),
       temporal_(calib_, config_),
       birth_(calib_, config_),
-      stereo_(calib_, config_) {
+      stereo_(calib_, config_),
+      rng_(config_.ransac.seed) {
   for (const CameraCalibration* c : {&calib_.cam0, &calib_.cam1}) {
     if (c->model.width() <= 0 || c->model.height() <= 0 || !(c->model.fu() > 0.0) || !(c->model.fv() > 0.0))
       throw InputError("calibration", c->name + ": image size and focal lengths must be positive");

@@ -85,8 +85,9 @@ class StereoTracker {
   uint64_t frame_index_ = 0;
   std::vector<cv::Mat> pyr0_, pyr1_;  ///< this frame's pyramids (pyr0_ swaps with prev_.pyr0)
   TrackerStats stats_;
-  /// Drives both RANSACs (cam0 in the temporal phase, cam1 in the stereo phase).
-  std::mt19937 rng_{12345u};
+  /// Drives both RANSACs (cam0 in the temporal phase, cam1 in the stereo
+  /// phase); seeded with config.ransac.seed.
+  std::mt19937 rng_;
 };
 
 }  // namespace lmsckf::track

@@ -10,6 +10,7 @@ RansacConfig RansacConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("max_iterations", c.max_iterations, 1, 100000);
   n.readInRange("confidence", c.confidence, 0.5, 0.999999);
   n.readInRange("static_motion_px", c.static_motion_px, 0.0, 100.0);
+  n.readInRange("seed", c.seed, 0u, 0xffffffffu);
   n.finish();
   return c;
 }

@@ -2,6 +2,7 @@
 // Parameters of the stereo feature tracker (FAST + pyramidal KLT, gyro-aided,
 // S-MSCKF's image_processor as the functional model). Defaults work on EuRoC
 // (752x480, 20 Hz, 200 Hz IMU).
+#include <cstdint>
 #include <string>
 
 #include "common/config.h"
@@ -18,6 +19,9 @@ struct RansacConfig {
   /// Below this median rotation-compensated displacement (px) the camera is
   /// treated as not translating: outliers are then points that moved at all.
   double static_motion_px = 0.5;
+  /// Seed of the draws of both RANSACs (one std::mt19937 per tracker): runs
+  /// are repeatable; other seeds measure how much of a result is chance.
+  uint32_t seed = 12345;
 
   /// Reads the keys of the sub-map (ranges checked, unknown keys rejected).
   static RansacConfig fromYaml(const ConfigNode& node);

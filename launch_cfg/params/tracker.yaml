@@ -59,6 +59,7 @@ ransac:
   max_iterations: 100
   confidence: 0.995
   static_motion_px: 0.5       # median rotation-compensated motion below this: the camera is not translating
+  seed: 12345                 # of the RANSAC draws; other seeds show the run-to-run spread (docs/evaluation.md)
 
 # Gyro prior
 imu_max_gap_s: 0.025

@@ -45,7 +45,10 @@ TEST(TrackerConfig, ReadsKeys) {
   EXPECT_DOUBLE_EQ(l.landmark_check.gate_cam1_px, 2.5);
   EXPECT_EQ(l.landmark_check.min_count, 20);
   const TrackerConfig r = TrackerConfig::fromYaml(ConfigNode::parse(
-      "ransac:\n  threshold_px: 1.5\n  max_iterations: 50\n  confidence: 0.99\n  static_motion_px: 0.25\n"));
+      "ransac:\n  threshold_px: 1.5\n  max_iterations: 50\n  confidence: 0.99\n  static_motion_px: 0.25\n"
+      "  seed: 7\n"));
+  EXPECT_EQ(r.ransac.seed, 7u);
+  EXPECT_EQ(TrackerConfig{}.ransac.seed, 12345u);
   EXPECT_DOUBLE_EQ(r.ransac.threshold_px, 1.5);
   EXPECT_EQ(r.ransac.max_iterations, 50);
   EXPECT_DOUBLE_EQ(r.ransac.confidence, 0.99);
