@@ -251,17 +251,18 @@ void StatusReporter::loop() {
         dirty_ = true;
       }
     }
-    // Until it was first ready (waiting for the calibration, for its peers):
-    // a stalled handshake may be why; after that a stall with, say, a late
-    // planner must not end a running component.
-    if (state_ == "starting" || state_.rfind("waiting", 0) == 0) {
-      if (!was_ready_) {
+    // Until its first input (waiting for the calibration, for its peers, or
+    // ready but not fed yet): a stalled handshake may be why, also one with a
+    // peer that only has to hear its status (the replay). After that a stall
+    // with, say, a late planner must not end a running component.
+    if (state_ == "starting" || state_ == "ready" || state_.rfind("waiting", 0) == 0) {
+      if (!had_input_) {
         lock.unlock();
         giveUpOnStalledHandshakes();
         lock.lock();
       }
     } else {
-      was_ready_ = true;
+      had_input_ = true;
     }
     const bool periodic = Clock::now() >= next_periodic;
     if (state_ == "starting" || (!dirty_ && !periodic)) continue;  // nothing announced / nothing due

@@ -98,8 +98,8 @@ class StatusReporter {
   /// While the state is "waiting", `check` is polled every 50 ms; once it
   /// holds (every reader/writer of the data path matched) the state becomes
   /// "ready". Lossless replay waits for "ready" before publishing anything.
-  /// Until first ready (also while waiting for the calibration), a
-  /// DDS-Security handshake stalled for
+  /// Until the component leaves "ready" (its first input; also while it
+  /// waits for the calibration), a DDS-Security handshake stalled for
   /// ParticipantConfig::handshake_stall_s ends the process with
   /// kExitHandshakeStalled (a message on stderr names the peers).
   void setReadyCheck(std::function<bool()> check);
@@ -122,8 +122,8 @@ class StatusReporter {
   std::map<std::string, std::string> details_;
   std::function<bool()> ready_check_;
   bool stop_ = false;
-  bool dirty_ = false;  // nothing is published before the first setState()
-  bool was_ready_ = false;
+  bool dirty_ = false;      // nothing is published before the first setState()
+  bool had_input_ = false;  // a state past "ready" was seen
   std::thread thread_;
 };
 

@@ -70,6 +70,7 @@ int run(int argc, char** argv) {
   std::vector<double> latency_ms;
   uint64_t poses = 0, window_poses = 0, world_frames = 0;
   bool last_flagged = false;
+  bool announced_running = false;
   bool have_clock = false;
   int64_t clock_t0 = 0, wall0 = 0;
   double speed = 0.0;
@@ -182,6 +183,10 @@ int run(int argc, char** argv) {
       cv.wait_until(lock, next_print,
                     [&] { return stop.load() || (count > 0 && poses >= static_cast<uint64_t>(count)); });
       if (count > 0 && poses >= static_cast<uint64_t>(count)) break;
+      if (poses > 0 && !announced_running) {
+        status.setState("running");  // fed: a later stalled handshake no longer ends it
+        announced_running = true;
+      }
       const auto now = std::chrono::steady_clock::now();
       if (idle_exit_s > 0.0 && poses > 0 && now - last_rx > std::chrono::duration<double>(idle_exit_s)) break;
       if (now >= next_print) {
