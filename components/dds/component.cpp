@@ -214,8 +214,11 @@ void StatusReporter::publish(bool alive) {
   writer_.write(s);
 }
 
-void StatusReporter::giveUpOnStalledHandshakes() const {
-  const std::vector<std::string> stalled = participant_.stalledHandshakes();
+void StatusReporter::giveUpOnStalledHandshakes(bool any_peer) const {
+  std::vector<std::string> stalled = participant_.stalledHandshakes();
+  if (!any_peer)
+    stalled.erase(std::remove_if(stalled.begin(), stalled.end(), [](const std::string& n) { return n != "replay"; }),
+                  stalled.end());
   if (stalled.empty()) return;
   // Fast DDS has no call to restart one handshake; a new process has a new
   // participant and handshakes afresh. Nothing is lost: not ready yet means
@@ -251,17 +254,17 @@ void StatusReporter::loop() {
         dirty_ = true;
       }
     }
-    // Until its first input (waiting for the calibration, for its peers, or
-    // ready but not fed yet): a stalled handshake may be why, also one with a
-    // peer that only has to hear its status (the replay). After that a stall
-    // with, say, a late planner must not end a running component.
-    if (state_ == "starting" || state_ == "ready" || state_.rfind("waiting", 0) == 0) {
-      if (!had_input_) {
-        lock.unlock();
-        giveUpOnStalledHandshakes();
-        lock.lock();
-      }
-    } else {
+    // Until it is ready (waiting for the calibration, for its peers) a
+    // stalled handshake may be why; ready but not fed yet, only one with the
+    // replay, which must hear this status to start (with any other peer a
+    // restart now could lose the replay's first frame). After the first
+    // input a stall with, say, a late planner must not end a component.
+    const bool waiting = state_ == "starting" || state_.rfind("waiting", 0) == 0;
+    if ((waiting || state_ == "ready") && !had_input_) {
+      lock.unlock();
+      giveUpOnStalledHandshakes(waiting);
+      lock.lock();
+    } else if (!waiting && state_ != "ready") {
       had_input_ = true;
     }
     const bool periodic = Clock::now() >= next_periodic;

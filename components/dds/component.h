@@ -98,8 +98,8 @@ class StatusReporter {
   /// While the state is "waiting", `check` is polled every 50 ms; once it
   /// holds (every reader/writer of the data path matched) the state becomes
   /// "ready". Lossless replay waits for "ready" before publishing anything.
-  /// Until the component leaves "ready" (its first input; also while it
-  /// waits for the calibration), a DDS-Security handshake stalled for
+  /// Until ready (also while it waits for the calibration), and until its
+  /// first input for a stall with the replay, a DDS-Security handshake stalled for
   /// ParticipantConfig::handshake_stall_s ends the process with
   /// kExitHandshakeStalled (a message on stderr names the peers).
   void setReadyCheck(std::function<bool()> check);
@@ -108,7 +108,8 @@ class StatusReporter {
  private:
   void publish(bool alive);
   void loop();
-  void giveUpOnStalledHandshakes() const;
+  /// `any_peer` false: only a stall with the participant named "replay" counts.
+  void giveUpOnStalledHandshakes(bool any_peer) const;
 
   Participant& participant_;
   std::string name_;

@@ -27,7 +27,7 @@ std::vector<std::string> PeerMonitor::stalled(Clock::duration older_than) const 
   std::vector<std::string> out;
   std::lock_guard<std::mutex> lock(m_);
   for (const auto& [prefix, peer] : peers_)
-    if (!peer.authenticated && now - peer.discovered >= older_than)
+    if (!peer.authenticated && !peer.refused && now - peer.discovered >= older_than)
       out.push_back(peer.name.empty() ? prefix : peer.name);
   return out;
 }
@@ -49,6 +49,13 @@ void PeerMonitor::on_participant_discovery(eprosima::fastdds::dds::DomainPartici
     switch (info.status) {
       case rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT: {
         what = "discovered";
+#if HAVE_SECURITY
+        // A participant without DDS-Security starts no handshake: never "stalled".
+        if (info.info.identity_token_.is_nil()) {
+          what = "discovered (no DDS-Security)";
+          break;
+        }
+#endif
         Peer& p = peers_[prefix];
         p.name = name;
         p.discovered = Clock::now();
@@ -82,6 +89,7 @@ void PeerMonitor::onParticipantAuthentication(eprosima::fastdds::dds::DomainPart
     Peer& p = peers_[prefix];
     if (p.discovered == Clock::time_point{}) p.discovered = Clock::now();
     p.authenticated = ok;
+    p.refused = !ok;
     name = p.name;
   }
   print("participant " + (name.empty() ? prefix : name + " " + prefix) +

@@ -27,9 +27,10 @@ class PeerMonitor : public eprosima::fastdds::dds::DomainParticipantListener {
   /// `name`: this participant's name, in trace lines; `trace`: print events.
   PeerMonitor(std::string name, bool trace) : name_(std::move(name)), trace_(trace) {}
 
-  /// Names (or GUID prefixes) of remote participants discovered at least
-  /// `older_than` ago, still present, and not authenticated. Meaningful only
-  /// for a participant with DDS-Security on (otherwise nobody authenticates).
+  /// Names (or GUID prefixes) of remote secure participants discovered at
+  /// least `older_than` ago, still present, neither authenticated nor refused
+  /// (a refused identity stays refused; a participant without DDS-Security
+  /// has no handshake). Meaningful only with DDS-Security on.
   std::vector<std::string> stalled(Clock::duration older_than) const;
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* p,
@@ -48,6 +49,7 @@ class PeerMonitor : public eprosima::fastdds::dds::DomainParticipantListener {
     std::string name;
     Clock::time_point discovered;
     bool authenticated = false;
+    bool refused = false;
   };
   void print(const std::string& line) const;
 

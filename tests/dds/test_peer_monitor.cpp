@@ -49,9 +49,11 @@ namespace rtps = eprosima::fastrtps::rtps;
 
 /// Fast DDS' discovery event refers to the proxy data: keep both together.
 struct Discovery {
-  Discovery(const std::string& name, uint8_t id) : data(rtps::RTPSParticipantAllocationAttributes()) {
+  Discovery(const std::string& name, uint8_t id, bool secure = true)
+      : data(rtps::RTPSParticipantAllocationAttributes()) {
     data.m_participantName = name;
     data.m_guid.guidPrefix.value[0] = id;
+    if (secure) data.identity_token_.class_id("DDS:Auth:PKI-DH:1.0");
   }
   rtps::ParticipantDiscoveryInfo with(rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS status) const {
     rtps::ParticipantDiscoveryInfo info(data);
@@ -76,15 +78,15 @@ TEST(PeerMonitor, StalledNamesDiscoveredPeersNotAuthenticatedOnlyAfterTheDelay) 
   m.on_participant_discovery(nullptr, backend.with(R::DISCOVERED_PARTICIPANT));
   m.on_participant_discovery(nullptr, tracker.with(R::DISCOVERED_PARTICIPANT));
   m.on_participant_discovery(nullptr, replay.with(R::DISCOVERED_PARTICIPANT));
+  const Discovery outsider("outsider", 4, false);  // no DDS-Security: no handshake to wait for
+  m.on_participant_discovery(nullptr, outsider.with(R::DISCOVERED_PARTICIPANT));
   m.onParticipantAuthentication(nullptr, authentication(2, true));
   EXPECT_TRUE(m.stalled(std::chrono::hours(1)).empty());  // not old enough
   EXPECT_EQ(m.stalled(std::chrono::seconds(0)), (std::vector<std::string>{"msckf_backend", "replay"}));
-  // Refused stays stalled (the launcher's restart is the only retry too);
-  // a peer that left is forgotten.
-  m.onParticipantAuthentication(nullptr, authentication(3, false));
+  // A peer that left is forgotten; a refused one will not change its mind.
   m.on_participant_discovery(nullptr, backend.with(R::REMOVED_PARTICIPANT));
   EXPECT_EQ(m.stalled(std::chrono::seconds(0)), (std::vector<std::string>{"replay"}));
-  m.on_participant_discovery(nullptr, replay.with(R::DROPPED_PARTICIPANT));
+  m.onParticipantAuthentication(nullptr, authentication(3, false));
   EXPECT_TRUE(m.stalled(std::chrono::seconds(0)).empty());
 }
 
