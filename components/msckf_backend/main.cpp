@@ -136,6 +136,7 @@ int run(int argc, char** argv) {
       if (!ldds::waitForEvent(inputs, m, cv, stop, ev)) return;
       if (ev.kind == Inputs::Event::Kind::kImu) {
         const double gap_s = last_imu_t_ns ? lmsckf::toSeconds(ev.imu.t_ns - last_imu_t_ns) : 0.0;
+        bool gap_reset_done = false;
         last_imu_t_ns = ev.imu.t_ns;
         if (gap_s > gap_reinit_s) {
           // Blind for too long to extrapolate: initialize again, in a new world frame.
@@ -147,14 +148,18 @@ int run(int argc, char** argv) {
           std::cerr << "msckf_backend: IMU gap of " << gap_s << " s at t_ns=" << ev.imu.t_ns
                     << ": initializing again (a new world frame)\n";
         } else if (gap_s > gap_reset_s && estimator_ptr->status().initialized) {
-          // The pose survives the gap; velocity and the window of clones do not.
+          // The pose survives the gap; velocity and the window of clones do not. The sample after the gap goes
+          // in first, so that the reset sees the hole: a re-initialization in motion cannot continue the world
+          // frame across it, the online reset keeps the pose.
           ++gap_resets;
+          estimator_ptr->addImu(ev.imu);
           estimator_ptr->forceReset("IMU gap of " + std::to_string(gap_s) + " s");
           std::cerr << "msckf_backend: IMU gap of " << gap_s << " s at t_ns=" << ev.imu.t_ns
                     << ": online reset (pose kept)\n";
+          gap_reset_done = true;
         }
         lmsckf::msckf::Estimator& estimator = *estimator_ptr;
-        estimator.addImu(ev.imu);
+        if (!gap_reset_done) estimator.addImu(ev.imu);
         if (out_odom_imu) {
           if (auto p = estimator.imuRatePose()) {
             if (world.flagging()) ldds::markNewWorldFrame(*p);

@@ -32,6 +32,15 @@ std::size_t ImuBuffer::upperBound(int64_t t_ns) const {
   return static_cast<std::size_t>(it - samples_.begin());
 }
 
+int64_t ImuBuffer::longestSpacingNs(int64_t t0_ns, int64_t t1_ns) const {
+  const std::size_t first = upperBound(t0_ns);
+  std::size_t i = first == 0 ? 0 : first - 1;
+  int64_t longest = 0;
+  for (; i + 1 < samples_.size() && samples_[i].t_ns < t1_ns; ++i)
+    longest = std::max(longest, samples_[i + 1].t_ns - samples_[i].t_ns);
+  return longest;
+}
+
 ImuSample ImuBuffer::sampleAt(int64_t t_ns) const {
   ImuSample out;
   out.t_ns = t_ns;

@@ -39,6 +39,11 @@ class ImuBuffer {
   /// Index of the first sample with stamp > t_ns (size() when none).
   std::size_t upperBound(int64_t t_ns) const;
 
+  /// The longest time between consecutive samples that bracket [t0_ns, t1_ns] (from the last sample at or before
+  /// t0_ns to the first at or after t1_ns; the buffer's ends where there is none), ns; 0 when empty. A stalled
+  /// driver shows as a spacing far above the sample period: sampleAt() would interpolate across it.
+  int64_t longestSpacingNs(int64_t t0_ns, int64_t t1_ns) const;
+
   /// The measurement at t_ns: interpolated between its neighbours, held constant beyond the ends (stamp t_ns);
   /// a zero reading at t_ns when the buffer is empty.
   ImuSample sampleAt(int64_t t_ns) const;

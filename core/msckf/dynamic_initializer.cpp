@@ -328,6 +328,15 @@ DynamicInitResult DynamicInitializer::solve(const ImuBuffer& imu, const std::opt
   const int64_t t0 = win.front()->t_ns;
   if (imu.empty() || imu.front().t_ns > t0 || imu.back().t_ns < t_end - toNanoseconds(0.01))
     return refuse("IMU does not cover the window");
+  // A hole in the IMU (a stalled driver, a vanished replay) would be bridged by interpolation in the
+  // preintegration below: refuse until the window is past it.
+  const int64_t imu_gap_ns = imu.longestSpacingNs(t0, t_end);
+  if (imu_gap_ns > toNanoseconds(config_.max_imu_extrapolation_s)) {
+    std::ostringstream os;
+    os << "IMU gap of " << toSeconds(imu_gap_ns) << " s in the window (> max_imu_extrapolation_s "
+       << config_.max_imu_extrapolation_s << ")";
+    return refuse(os.str());
+  }
 
   Problem pr;
   const Eigen::Isometry3d T_I_C0 = T_C0_I_.inverse();

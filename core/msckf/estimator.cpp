@@ -221,7 +221,12 @@ void Estimator::onlineReset(const std::string& reason) {
   const ImuState& s = x_.imu;
   const bool state_finite = s.q_I_G.coeffs().allFinite() && s.p_G_I.allFinite() && s.v_G_I.allFinite() &&
                             s.b_g.allFinite() && s.b_a.allFinite();
-  if (config_.dynamic_init.enabled &&
+  // The world frame can continue from the last good state only through IMU without a hole since then; after
+  // an IMU gap the online reset below keeps the pose instead.
+  const bool imu_continuous = !last_good_ || history_imu_.empty() ||
+                              history_imu_.longestSpacingNs(last_good_->t_ns, history_imu_.back().t_ns) <=
+                                  toNanoseconds(config_.max_imu_extrapolation_s);
+  if (config_.dynamic_init.enabled && imu_continuous &&
       !detectStillness(history_imu_, last_frame_t_ns_, config_.stillness, config_.gravity_mps2).still) {
     // Moving: start over in motion from the last window of frames; the world frame continues at the last
     // good state (its yaw and position). Until that succeeds there is no output.

@@ -77,7 +77,8 @@ class Estimator {
   void initializeAt(const ImuState& imu);
   /// Forces the online reset (tests of the health path). With dynamic_init.enabled and the platform moving,
   /// the filter re-initializes in motion from the last window of frames (yaw and position carried over from
-  /// the last good state) instead of re-opening the covariance around the current state.
+  /// the last good state) instead of re-opening the covariance around the current state; not when the IMU
+  /// since the last good state has a hole (a spacing > max_imu_extrapolation_s): that reset keeps the pose.
   void forceReset(const std::string& reason);
 
   const FilterState& filterState() const { return x_; }

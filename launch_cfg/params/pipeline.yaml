@@ -23,3 +23,5 @@ msckf:
   triangulation:              # sub-map; every key and its range: launch_cfg/params/msckf.yaml
     max_reproj_px: 3.0
     max_depth_m: 60.0
+  dynamic_init:               # start in motion (a backend restarted in flight, a clip cut mid-motion); static
+    enabled: true             # initialization stays preferred when still. docs/msckf.md, "Dynamic initialization"

@@ -495,6 +495,24 @@ TEST_F(Faults, ReplayVanishesFor5s) {
   expectBackendReinitializedWithAte(kAteBoundM);
 }
 
+TEST_F(Faults, ReplayStartedMidMotionGivesOdometryWithin2s) {
+  // A bag played from the middle (issue 16: `lmsckf_replay --start 40`): the clip from 6.3 s is in a hop until
+  // 8.5 s, so only a dynamic initialization in motion starts the backend before the stop (static: >= 9.5 s).
+  constexpr double kStartS = 6.3;
+  startReplay({"--start", std::to_string(kStartS)});
+  ASSERT_TRUE(waitPoseAt(kStartS, 60s)) << "no odometry\n" << slurp(log("launch"));
+  int64_t first_t_ns = 0;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    first_t_ns = poses_.front().o.t_ns;
+  }
+  const double first_s = lmsckf::toSeconds(first_t_ns - clipNs(kStartS));
+  std::printf("  first pose %.2f s after the replay's first frame\n", first_s);
+  EXPECT_LT(first_s, 2.0);
+  finish();
+  expectBackendContinuedWithAte(kAteBoundM);
+}
+
 TEST_F(Faults, TenPercentOfImagesDropped) {
   startReplay({"--inject", "drop-images=0.1", "--seed", "5"});
   finish();

@@ -2,6 +2,7 @@
 // refusals, and the re-initialization in motion after a forced reset.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/math.h"
@@ -210,6 +211,30 @@ TEST(MsckfDynamicInit, RefusesWhenTheImuDoesNotMatchTheImages) {
   }
 }
 
+TEST(MsckfDynamicInit, RefusesAWindowWithAnImuGap) {
+  // 0.5 s without IMU (a stalled driver) 0.3 s into a clip that starts in motion, before the first start
+  // (0.9 s without a gap): a window that contains the hole would be preintegrated across it by
+  // interpolation. The first start must come from a window after it.
+  test::Simulator sim(inMotion(4.0), eurocDefaultCalibration());
+  const int64_t t_first = sim.frames.front().t_ns;
+  const int64_t gap_begin = t_first + toNanoseconds(0.3), gap_end = t_first + toNanoseconds(0.8);
+  sim.imu.erase(std::remove_if(sim.imu.begin(), sim.imu.end(),
+                               [&](const ImuSample& s) { return s.t_ns > gap_begin && s.t_ns < gap_end; }),
+                sim.imu.end());
+  Estimator est(eurocDefaultCalibration(), dynamicConfig());
+  double init_after_s = -1.0;
+  bool gap_refused = false;
+  test::run(sim, est, [&](size_t i, const OdometryEstimate* o) {
+    gap_refused = gap_refused || est.status().message.find("IMU gap of") != std::string::npos;
+    if (o && init_after_s < 0.0) init_after_s = toSeconds(sim.frames[i].t_ns - t_first);
+  });
+  std::printf("IMU gap [0.3, 0.8] s: first output after %.2f s\n", init_after_s);
+  EXPECT_TRUE(gap_refused);
+  // One window_s (1 s, the 2 ms tolerance of the window start aside) of frames after the gap.
+  EXPECT_GE(init_after_s, 0.8 + 0.95);
+  EXPECT_LT(init_after_s, 0.8 + 1.2);
+}
+
 TEST(MsckfDynamicInit, ReinitializesInMotionAfterAForcedReset) {
   test::SimConfig sc = inMotion(12.0);
   const test::Simulator sim(sc, eurocDefaultCalibration());
@@ -237,6 +262,44 @@ TEST(MsckfDynamicInit, ReinitializesInMotionAfterAForcedReset) {
   EXPECT_EQ(r.status.init_mode, "dynamic");
   // The trajectory stays in one world frame: aligned once at the first initialization, no jump at the reset.
   EXPECT_LT(r.max_pos_err_m, 0.12);
+}
+
+TEST(MsckfDynamicInit, AResetAfterAnImuGapKeepsThePoseInsteadOfReinitializingInMotion) {
+  // As the backend component does after an IMU gap (> 0.5 s): the first sample after the gap is added, then
+  // the filter is reset. The last good state is before the hole: a re-initialization in motion could not
+  // continue the world frame across it, so the online reset keeps the pose. The same reset at the same sample
+  // without a gap re-initializes in motion.
+  for (const bool gap : {false, true}) {
+    test::Simulator sim(inMotion(8.0), eurocDefaultCalibration());
+    const int64_t t_first = sim.frames.front().t_ns;
+    const int64_t gap_begin = t_first + toNanoseconds(4.0), gap_end = t_first + toNanoseconds(4.6);
+    if (gap)
+      sim.imu.erase(std::remove_if(sim.imu.begin(), sim.imu.end(),
+                                   [&](const ImuSample& s) { return s.t_ns > gap_begin && s.t_ns < gap_end; }),
+                    sim.imu.end());
+    Estimator est(eurocDefaultCalibration(), dynamicConfig());
+    size_t k = 0;
+    bool reset_done = false;
+    for (size_t i = 0; i < sim.frames.size(); ++i) {
+      for (; k < sim.imu.size() && sim.imu[k].t_ns <= sim.frames[i].t_ns; ++k) {
+        est.addImu(sim.imu[k]);
+        if (reset_done || sim.imu[k].t_ns < gap_end) continue;
+        ASSERT_TRUE(est.status().initialized);
+        const Eigen::Vector3d p_before = est.filterState().imu.p_G_I;
+        est.forceReset("test: IMU gap");
+        reset_done = true;
+        std::printf("gap %d: %s\n", gap, est.status().message.c_str());
+        EXPECT_TRUE(est.status().initialized);
+        EXPECT_EQ(est.status().init_mode, gap ? "online reset" : "dynamic");
+        EXPECT_EQ(est.status().reinits_in_motion, gap ? 0 : 1);
+        if (gap) {
+          EXPECT_EQ(est.filterState().imu.p_G_I, p_before);
+        }
+      }
+      est.addFeatures(sim.frames[i]);
+    }
+    EXPECT_TRUE(reset_done);
+  }
 }
 
 TEST(MsckfDynamicInit, ConfigFromYaml) {
