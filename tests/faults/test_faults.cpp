@@ -256,7 +256,8 @@ class Faults : public ::testing::Test {
 
   /// The replay ends, the graph drains the last frames, the launcher stops it; then the common checks.
   void finish() {
-    EXPECT_EQ(reap(replay_, 120s), 0) << slurp(log("replay"));
+    const int replay_rc = reap(replay_, 120s);
+    EXPECT_EQ(replay_rc, 0) << slurp(log("replay")) << "states seen by the test: " << statesLine();
     {
       std::lock_guard<std::mutex> lock(m_);
       ASSERT_TRUE(foreign_.empty()) << "domain " << domain_ << " is used by another graph (" << foreign_
@@ -316,6 +317,16 @@ class Faults : public ::testing::Test {
     std::printf("  backend: frames %s, imu_in %s, order_drops %s, released_by_timeout %s, bad_input %s: %s\n",
                 d("frames").c_str(), d("imu_in").c_str(), d("order_drops").c_str(), d("released_by_timeout").c_str(),
                 d("bad_input").c_str(), d("message").c_str());
+  }
+
+  /// "name state pid, ..." of every component as the test last saw it (for failure messages).
+  std::string statesLine() {
+    std::lock_guard<std::mutex> lock(m_);
+    std::string out;
+    for (const auto& [name, st] : status_)
+      out +=
+          name + " " + st.state + " pid " + std::to_string(st.detail("pid")) + (st.alive ? "" : " (not alive)") + "; ";
+    return out;
   }
 
   /// ATE (pos-yaw aligned, RMSE, m) of the last world frame's poses stamped after clip second `from_s`,
@@ -453,7 +464,9 @@ TEST_F(Faults, KillBackendRestartsInANewWorldFrameAndThePlannerKeepsItsSubscript
     for (size_t i = before; i < poses_.size(); ++i) (poses_[i].new_world_frame ? flagged : after) += 1;
   }
   EXPECT_EQ(flagged, static_cast<size_t>(ldds::kNewWorldFramePoses));
-  EXPECT_GT(after, 20u);  // 1 s of odometry: the restart catches the stop at [4.5, 6] s or the one at [8.5, 10] s
+  // At least 1 s of odometry: the restarted backend initializes statically if it is back in a stop, in motion
+  // (dynamic_init on in pipeline.yaml) otherwise, so it never waits for a stop.
+  EXPECT_GT(after, 20u);
   size_t n = 0;
   const double ate = ateAfter(0.0, &n);
   std::printf("  ATE of the new world frame: %.3f m over %zu poses\n", ate, n);
