@@ -13,9 +13,9 @@ tools/build.sh
 # Excluded: the secure two-host graph test (GraphTwoHosts.SecureGraph*) fails at start in about half of the runs
 # on a loaded machine and once on a quiet one (the DDS-Security handshake over the veth gives up; docs/dds.md,
 # "DDS-Security"): run it by hand with `ctest -R GraphTwoHosts.SecureGraph` until that is fixed.
-# Also out of CI for now: the fault suite (label faults, `ctest -L faults`): in clean-clone runs one of its 15
-# rows failed in each of three full runs (a backend restarted after the clip's last stop cannot initialize
-# statically; a hand-restarted replay's IMU gap follows the wall clock): docs/reliability.md, "CI".
+# Also out of CI for now: the fault suite (label faults, `ctest -L faults`, 16 rows, ~4.5 min): it has not yet
+# passed 8 runs in a row; a process restarted after kill -9 sometimes receives nothing over shared memory from a
+# survivor (docs/reliability.md, "What does not hold yet" and "CI").
 (cd build && ctest -j2 --output-on-failure --timeout 600 -LE faults -E 'GraphTwoHosts\.SecureGraph')
 if [ "${LMSCKF_SANITIZE_STAGE:-0}" != 1 ]; then
   exit 0
