@@ -245,10 +245,11 @@ class Faults : public ::testing::Test {
     ASSERT_TRUE(waitStatus(60s,
                            [&] {
                              const auto it = status_.find(name);
+                             // "waiting", "waiting for calibration", "starting": not ready yet.
                              return it != status_.end() && it->second.alive && it->second.detail("pid") != pid &&
-                                    it->second.state != "waiting" && it->second.state != "starting";
+                                    it->second.state.rfind("waiting", 0) != 0 && it->second.state != "starting";
                            }))
-        << name << " was not restarted\n"
+        << name << " was not restarted, or not ready (its state: " << statesLine() << ")\n"
         << slurp(log("launch"));
     std::printf("  %s killed at clip %.1f s, back (ready) %.1f s later\n", name.c_str(), kFaultS,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_kill).count());
