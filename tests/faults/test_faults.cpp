@@ -245,10 +245,11 @@ class Faults : public ::testing::Test {
     ASSERT_TRUE(waitStatus(60s,
                            [&] {
                              const auto it = status_.find(name);
+                             // "waiting", "waiting for calibration", "starting": not ready yet.
                              return it != status_.end() && it->second.alive && it->second.detail("pid") != pid &&
-                                    it->second.state != "waiting" && it->second.state != "starting";
+                                    it->second.state.rfind("waiting", 0) != 0 && it->second.state != "starting";
                            }))
-        << name << " was not restarted\n"
+        << name << " was not restarted, or not ready (its state: " << statesLine() << ")\n"
         << slurp(log("launch"));
     std::printf("  %s killed at clip %.1f s, back (ready) %.1f s later\n", name.c_str(), kFaultS,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_kill).count());
@@ -256,7 +257,8 @@ class Faults : public ::testing::Test {
 
   /// The replay ends, the graph drains the last frames, the launcher stops it; then the common checks.
   void finish() {
-    EXPECT_EQ(reap(replay_, 120s), 0) << slurp(log("replay"));
+    const int replay_rc = reap(replay_, 120s);
+    EXPECT_EQ(replay_rc, 0) << slurp(log("replay")) << "states seen by the test: " << statesLine();
     {
       std::lock_guard<std::mutex> lock(m_);
       ASSERT_TRUE(foreign_.empty()) << "domain " << domain_ << " is used by another graph (" << foreign_
@@ -316,6 +318,16 @@ class Faults : public ::testing::Test {
     std::printf("  backend: frames %s, imu_in %s, order_drops %s, released_by_timeout %s, bad_input %s: %s\n",
                 d("frames").c_str(), d("imu_in").c_str(), d("order_drops").c_str(), d("released_by_timeout").c_str(),
                 d("bad_input").c_str(), d("message").c_str());
+  }
+
+  /// "name state pid, ..." of every component as the test last saw it (for failure messages).
+  std::string statesLine() {
+    std::lock_guard<std::mutex> lock(m_);
+    std::string out;
+    for (const auto& [name, st] : status_)
+      out +=
+          name + " " + st.state + " pid " + std::to_string(st.detail("pid")) + (st.alive ? "" : " (not alive)") + "; ";
+    return out;
   }
 
   /// ATE (pos-yaw aligned, RMSE, m) of the last world frame's poses stamped after clip second `from_s`,
@@ -453,7 +465,9 @@ TEST_F(Faults, KillBackendRestartsInANewWorldFrameAndThePlannerKeepsItsSubscript
     for (size_t i = before; i < poses_.size(); ++i) (poses_[i].new_world_frame ? flagged : after) += 1;
   }
   EXPECT_EQ(flagged, static_cast<size_t>(ldds::kNewWorldFramePoses));
-  EXPECT_GT(after, 20u);  // 1 s of odometry: the restart catches the stop at [4.5, 6] s or the one at [8.5, 10] s
+  // At least 1 s of odometry: the restarted backend initializes statically if it is back in a stop, in motion
+  // (dynamic_init on in pipeline.yaml) otherwise, so it never waits for a stop.
+  EXPECT_GT(after, 20u);
   size_t n = 0;
   const double ate = ateAfter(0.0, &n);
   std::printf("  ATE of the new world frame: %.3f m over %zu poses\n", ate, n);
@@ -493,6 +507,24 @@ TEST_F(Faults, ReplayVanishesFor5s) {
   // 5 s blind: too long to extrapolate, the backend initializes again (a new world frame).
   EXPECT_EQ(status_["msckf_backend"].detail("imu_gap_reinits"), 1);
   expectBackendReinitializedWithAte(kAteBoundM);
+}
+
+TEST_F(Faults, ReplayStartedMidMotionGivesOdometryWithin2s) {
+  // A bag played from the middle (issue 16: `lmsckf_replay --start 40`): the clip from 6.3 s is in a hop until
+  // 8.5 s, so only a dynamic initialization in motion starts the backend before the stop (static: >= 9.5 s).
+  constexpr double kStartS = 6.3;
+  startReplay({"--start", std::to_string(kStartS)});
+  ASSERT_TRUE(waitPoseAt(kStartS, 60s)) << "no odometry\n" << slurp(log("launch"));
+  int64_t first_t_ns = 0;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    first_t_ns = poses_.front().o.t_ns;
+  }
+  const double first_s = lmsckf::toSeconds(first_t_ns - clipNs(kStartS));
+  std::printf("  first pose %.2f s after the replay's first frame\n", first_s);
+  EXPECT_LT(first_s, 2.0);
+  finish();
+  expectBackendContinuedWithAte(kAteBoundM);
 }
 
 TEST_F(Faults, TenPercentOfImagesDropped) {
