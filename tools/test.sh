@@ -10,9 +10,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build.sh
-# Excluded: the secure two-host graph test (GraphTwoHosts.SecureGraph*) fails at start in about half of the runs
-# on a loaded machine and once on a quiet one (the DDS-Security handshake over the veth gives up; docs/dds.md,
-# "DDS-Security"): run it by hand with `ctest -R GraphTwoHosts.SecureGraph` until that is fixed.
+# Excluded for now: the secure two-host graph test (GraphTwoHosts.SecureGraph*). Fast DDS 2.9 sometimes leaves a
+# pair of participants unauthenticated for good; components now restart out of it (docs/dds.md, "Handshake
+# stalls"), which the test passed 8 of 8 times after the change (30 % failures before); it goes back in once it
+# has more runs. By hand: `ctest -R GraphTwoHosts.SecureGraph`.
 # Also out of CI for now: the fault suite (label faults, `ctest -L faults`, 16 rows, ~4.5 min): it has not yet
 # passed 8 runs in a row; a process restarted after kill -9 sometimes receives nothing over shared memory from a
 # survivor (docs/reliability.md, "What does not hold yet" and "CI").
