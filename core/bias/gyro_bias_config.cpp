@@ -29,9 +29,7 @@ GyroBiasConfig GyroBiasConfig::fromYaml(const ConfigNode& n) {
            {"static_gyro_std_max_radps", "max_gyro_std_radps"},
            {"static_acc_std_max_mps2", "max_acc_std_mps2"},
            {"static_tilt_change_max_rad", "max_tilt_change_rad"}})
-    if (n.has(flat))
-      n.fail(flat, std::string("moved to the stillness sub-map: stillness: {") + key +
-                       ": ...} (spreads are norms over the axes: per-axis limit times sqrt(3))");
+    n.rejectMoved(flat, "stillness", key, "spreads are norms over the axes: per-axis limit times sqrt(3)");
   c.stillness = StillnessConfig::fromYaml(n.child("stillness"), c.stillness);
   n.readInRange("static_rate_nsigma", c.static_rate_nsigma, 0.0, 100.0);
   n.readInRange("static_rate_tol_radps", c.static_rate_tol_radps, 0.0, 10.0);

@@ -65,6 +65,13 @@ void ConfigNode::finish() const {
   }
 }
 
+void ConfigNode::rejectMoved(const std::string& old_key, const std::string& sub_map, const std::string& key,
+                             const std::string& note) const {
+  if (!has(old_key)) return;
+  fail(old_key, "moved to the " + sub_map + " sub-map: " + sub_map + ": {" + key + ": ...}" +
+                    (note.empty() ? "" : " (" + note + ")"));
+}
+
 void ConfigNode::fail(const std::string& key, const std::string& what) const {
   throw ConfigError(source_ + ": " + keyPath(key) + ": " + what);
 }

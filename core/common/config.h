@@ -64,6 +64,11 @@ class ConfigNode {
 
   /// Throws ConfigError for every key of this map that no read() asked for.
   void finish() const;
+  /// A key of earlier parameter files that now lives in a sub-map: if `old_key` is present, throws
+  /// "moved to the SUB sub-map: SUB: {KEY: ...}" (and " (note)" when `note` is not empty) instead of the
+  /// plain "unknown key" that finish() would give.
+  void rejectMoved(const std::string& old_key, const std::string& sub_map, const std::string& key,
+                   const std::string& note = "") const;
 
   /// Throws ConfigError "source: path.key: what".
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;

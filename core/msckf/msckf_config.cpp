@@ -64,9 +64,7 @@ MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("min_track_length", c.min_track_length, 2, 1000);
   // The flat keys of earlier parameter files: say where they went rather than "unknown key".
   for (const char* k : {"max_reproj_px", "min_parallax", "min_depth_m", "max_depth_m", "max_iterations"})
-    if (n.has(std::string("triangulation_") + k))
-      n.fail(std::string("triangulation_") + k,
-             std::string("moved to the triangulation sub-map: triangulation: {") + k + ": ...}");
+    n.rejectMoved(std::string("triangulation_") + k, "triangulation", k);
   c.triangulation = TriangulationConfig::fromYaml(n.child("triangulation"));
   n.readInRange("chi2_confidence", c.chi2_confidence, 0.5, 0.9999);
 
@@ -83,8 +81,7 @@ MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
 
   for (const char* k : {"window_s", "block_s", "max_acc_std_mps2", "max_gyro_std_radps", "max_gyro_mean_radps",
                         "max_gravity_error_mps2"})
-    if (n.has(std::string("still_") + k))
-      n.fail(std::string("still_") + k, std::string("moved to the stillness sub-map: stillness: {") + k + ": ...}");
+    n.rejectMoved(std::string("still_") + k, "stillness", k);
   c.stillness = StillnessConfig::fromYaml(n.child("stillness"), c.stillness);
   n.readInRange("init_sigma_roll_pitch_rad", c.init_sigma_roll_pitch_rad, 1e-6, 1.0);
   n.readInRange("init_sigma_yaw_rad", c.init_sigma_yaw_rad, 1e-6, 3.2);

@@ -44,6 +44,18 @@ TEST(Config, ErrorsNameFileAndKey) {
   EXPECT_NE(errorOf("demo: [1, 2]").find("demo: must be a map"), std::string::npos);
 }
 
+TEST(Config, AMovedKeySaysWhereItWent) {
+  const ConfigNode n = ConfigNode::parse("still_window_s: 1\nother: 2\n", "old.yaml");
+  EXPECT_NO_THROW(n.rejectMoved("still_block_s", "stillness", "block_s"));  // absent: nothing to say
+  try {
+    n.rejectMoved("still_window_s", "stillness", "window_s", "seconds");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "old.yaml: still_window_s: moved to the stillness sub-map: stillness: {window_s: ...} (seconds)");
+  }
+}
+
 TEST(Config, FileErrorsNameTheFile) {
   EXPECT_THROW(ConfigNode::loadFile("/nonexistent/x.yaml"), ConfigError);
   try {

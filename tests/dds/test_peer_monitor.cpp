@@ -95,7 +95,7 @@ TEST(PeerMonitor, WithoutAKeystoreAParticipantNeverReportsAStall) {
   EXPECT_TRUE(p.stalledHandshakes().empty());
 }
 
-TEST(DiscoveryTrace, NamesTheRemoteParticipantAndItsWriterWhenEnabled) {
+TEST(PeerMonitor, TraceNamesTheRemoteParticipantAndItsWriterWhenEnabled) {
   const std::string topic = "rt/trace_test_" + std::to_string(getpid());
   ASSERT_EQ(setenv("LMSCKF_DDS_TRACE", "1", 1), 0);
   const std::string out = traceOfOneMatch(topic);
@@ -108,7 +108,7 @@ TEST(DiscoveryTrace, NamesTheRemoteParticipantAndItsWriterWhenEnabled) {
   EXPECT_EQ(out.find("trace_watcher: reader of " + topic), std::string::npos) << out;
 }
 
-TEST(DiscoveryTrace, SilentWithoutTheVariableOrWithZero) {
+TEST(PeerMonitor, TraceSilentWithoutTheVariableOrWithZero) {
   const std::string topic = "rt/trace_quiet_" + std::to_string(getpid());
   unsetenv("LMSCKF_DDS_TRACE");
   EXPECT_EQ(traceOfOneMatch(topic).find("dds-trace"), std::string::npos);
