@@ -28,16 +28,31 @@ Eigen::Matrix<double, kCloneDim, kImuDim> cloneJacobian(const ImuState& imu) {
   return J;
 }
 
-void augmentState(FilterState& x, int64_t t_ns) {
+Eigen::Matrix<double, kCloneDim, 1> cloneTimeOffsetJacobian(const ImuState& imu, const Eigen::Vector3d& w_I) {
+  // The capture time is t + dt: JPL dR_I_G/dt = -[w_I]x R_I_G, so R_C0_G(t + dt) = (I - [R_C0_I w_I dt]x) R_C0_G
+  // (dtheta_C = R_C0_I w_I dt), and d/dt (p + R_I_G^T p_I_C0) = v + R_I_G^T [w_I]x p_I_C0.
+  Eigen::Matrix<double, kCloneDim, 1> J;
+  J.head<3>() = imu.R_C0_I() * w_I;
+  J.tail<3>() = imu.v_G_I + imu.R_I_G().transpose() * w_I.cross(imu.p_I_C0);
+  return J;
+}
+
+void augmentState(FilterState& x, int64_t t_ns, const std::optional<TimeOffsetColumn>& time_offset) {
   const int n = x.dim();
   const Eigen::Matrix<double, kCloneDim, kImuDim> J = cloneJacobian(x.imu);
   x.clones[t_ns] = cloneFromImu(x.imu, t_ns);
-  // New rows: J P_I*, new corner J P_II J^T (Mourikis eq. 16).
-  const Eigen::MatrixXd JP = J * x.P.topRows(kImuDim);  // 6 x n
+  // New rows: J P_I* (+ J_td P_td*), new corner J P_II J^T (Mourikis eq. 16), with the t_d column when given.
+  Eigen::MatrixXd JP = J * x.P.topRows(kImuDim);  // 6 x n
+  Eigen::Matrix<double, kCloneDim, kCloneDim> corner = JP.leftCols<kImuDim>() * J.transpose();
+  if (time_offset) {
+    const Eigen::Matrix<double, kCloneDim, 1> J_td = cloneTimeOffsetJacobian(x.imu, time_offset->w_I);
+    JP += J_td * x.P.row(time_offset->index);
+    corner = JP.leftCols<kImuDim>() * J.transpose() + JP.col(time_offset->index) * J_td.transpose();
+  }
   x.P.conservativeResize(n + kCloneDim, n + kCloneDim);
   x.P.block(n, 0, kCloneDim, n) = JP;
   x.P.block(0, n, n, kCloneDim) = JP.transpose();
-  x.P.block<kCloneDim, kCloneDim>(n, n) = JP.leftCols<kImuDim>() * J.transpose();
+  x.P.block<kCloneDim, kCloneDim>(n, n) = corner;
   symmetrize(x.P);
 }
 

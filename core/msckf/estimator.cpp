@@ -61,7 +61,9 @@ void Estimator::addImu(const ImuSample& s) {
                                ? std::max(config_.stillness.window_s, config_.dynamic_init.window_s + 0.1)
                                : config_.stillness.window_s;
   history_imu_.dropBefore(s.t_ns - toNanoseconds(history_s + 0.2));
-  if (!initialized_) return;
+  // A sample the filter has already passed (a frame's IMU time was extrapolated beyond the last sample, e.g.
+  // stamp + t_d with t_d > 0) is not integrated again.
+  if (!initialized_ || s.t_ns <= x_.imu.t_ns) return;
   pending_imu_.add(s);
   integrateNominal(rate_state_, rate_prev_, s, g_G_);
   rate_prev_ = s;
@@ -114,6 +116,10 @@ void Estimator::startFilter(const ImuState& imu_in, const Eigen::MatrixXd& P) {
   x_ = FilterState();
   x_.imu = imu;
   x_.P = P;
+  // t_d restarts from its configured value: a diverged filter's estimate is not trusted.
+  if (config_.time_offset.enabled)
+    x_.addParam(kTimeOffsetBlock, Eigen::VectorXd::Constant(1, config_.time_offset.initial_s),
+                Eigen::MatrixXd::Constant(1, 1, std::pow(config_.time_offset.prior_sigma_s, 2)));
   visual_.reset();
   prev_imu_ = history_imu_.sampleAt(imu.t_ns);
   pending_imu_.clear();
@@ -123,7 +129,19 @@ void Estimator::startFilter(const ImuState& imu_in, const Eigen::MatrixXd& P) {
   health_.reset();
   status_.initialized = true;
   status_.init_t_ns = imu.t_ns;
+  reportTimeOffset();
   resetImuRateState();
+}
+
+int64_t Estimator::imuTimeOf(int64_t t_ns) const {
+  const ParamBlock* td = x_.param(kTimeOffsetBlock);
+  return t_ns + toNanoseconds(td ? td->value(0) : config_.time_offset.initial_s);
+}
+
+void Estimator::reportTimeOffset() {
+  const int i = x_.paramIndex(kTimeOffsetBlock);
+  status_.time_offset_s = i >= 0 ? x_.param(kTimeOffsetBlock)->value(0) : config_.time_offset.initial_s;
+  status_.time_offset_sigma_s = i >= 0 ? std::sqrt(std::max(x_.P(i, i), 0.0)) : 0.0;
 }
 
 void Estimator::initializeAt(const ImuState& imu_in) {
@@ -297,14 +315,18 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
       last_frame_t_ns_ = t;
       return std::nullopt;
     }
-  } else if (!propagateTo(t)) {
-    return std::nullopt;
   }
+  // The clone is the pose at the frame's IMU time; an initialization at the stamp is moved there too (never
+  // backwards: a negative t_d at the first frame leaves that one clone at the initialization time).
+  if (!propagateTo(std::max(imuTimeOf(t), x_.imu.t_ns))) return std::nullopt;
   have_frame_ = true;
   last_frame_t_ns_ = t;
   ++status_.frames;
 
-  augmentState(x_, t);
+  std::optional<TimeOffsetColumn> td;
+  if (const int i = x_.paramIndex(kTimeOffsetBlock); i >= 0)
+    td = TimeOffsetColumn{i, prev_imu_.gyro_radps - x_.imu.b_g};
+  augmentState(x_, t, td);
   const FrameTracks tracks = visual_.addObservations(frame);
   if (tracks.dropped > 0)
     rejectInput("features: " + std::to_string(tracks.dropped) +
@@ -326,6 +348,7 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
   } else {
     rememberGoodState();
   }
+  reportTimeOffset();
   status_.window_size = static_cast<int>(x_.clones.size());
   status_.map_features = static_cast<int>(visual_.features().size());
   resetImuRateState();

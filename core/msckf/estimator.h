@@ -52,6 +52,10 @@ struct EstimatorStatus {
   std::string init_flags;     ///< what the last dynamic initialization flagged ("" = nothing), e.g. b_a fixed at 0
   int dynamic_inits = 0;      ///< dynamic (in-motion) initializations, first start and re-initializations
   int reinits_in_motion = 0;  ///< of those, re-initializations after a divergence / reset
+  /// Camera-IMU time offset t_d (camera stamp + t_d = IMU time) the clones are taken at, s: the estimate when
+  /// time_offset.enabled (after the last frame), else the configured time_offset.initial_s.
+  double time_offset_s = 0.0;
+  double time_offset_sigma_s = 0.0;  ///< its 1-sigma (0 when not estimated)
 };
 
 /// The backend. Holds its own copies of the calibration and the configuration; owns the filter state,
@@ -64,8 +68,8 @@ class Estimator {
 
   void addImu(const ImuSample& sample);
   void addGyroBias(const GyroBiasEstimate& estimate);
-  /// Camera-rate output: the pose at frame.t_ns (after the update), or
-  /// nullopt while not initialized / when the frame was rejected.
+  /// Camera-rate output: the pose at the frame's IMU time frame.t_ns + t_d (status().time_offset_s; = frame.t_ns
+  /// when the offset is 0) after the update, or nullopt while not initialized / when the frame was rejected.
   std::optional<OdometryEstimate> addFeatures(const FeatureFrame& frame);
   /// The latest state propagated with every IMU sample received since the
   /// last frame (for planners); nullopt while not initialized.
@@ -97,6 +101,9 @@ class Estimator {
                             double min_speed_mps = -1.0);
   void rememberGoodState();
   void resetImuRateState();
+  /// The IMU time of a frame stamped t_ns: t_ns + the current t_d (estimate or configured value).
+  int64_t imuTimeOf(int64_t t_ns) const;
+  void reportTimeOffset();
   OdometryEstimate toOdometry(const ImuState& s, const ImuSample& last_imu) const;
 
   StereoCalibration calib_;

@@ -51,6 +51,15 @@ DynamicInitConfig DynamicInitConfig::fromYaml(const ConfigNode& n) {
   return c;
 }
 
+TimeOffsetConfig TimeOffsetConfig::fromYaml(const ConfigNode& n) {
+  TimeOffsetConfig c;
+  n.read("enabled", c.enabled);
+  n.readInRange("initial_s", c.initial_s, -0.5, 0.5);
+  n.readInRange("prior_sigma_s", c.prior_sigma_s, 1e-6, 0.5);
+  n.finish();
+  return c;
+}
+
 MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
   MsckfConfig c;
   n.readInRange("gravity_mps2", c.gravity_mps2, 9.0, 10.5);
@@ -78,6 +87,7 @@ MsckfConfig MsckfConfig::fromYaml(const ConfigNode& n) {
   n.read("estimate_extrinsics", c.estimate_extrinsics);
   n.readInRange("extrinsic_rotation_sigma_rad", c.extrinsic_rotation_sigma_rad, 0.0, 1.0);
   n.readInRange("extrinsic_translation_sigma_m", c.extrinsic_translation_sigma_m, 0.0, 1.0);
+  c.time_offset = TimeOffsetConfig::fromYaml(n.child("time_offset"));
 
   for (const char* k : {"window_s", "block_s", "max_acc_std_mps2", "max_gyro_std_radps", "max_gyro_mean_radps",
                         "max_gravity_error_mps2"})

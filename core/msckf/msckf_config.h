@@ -52,6 +52,16 @@ struct DynamicInitConfig {
   static DynamicInitConfig fromYaml(const ConfigNode& node);
 };
 
+/// Online camera-IMU time offset t_d (camera stamp + t_d = IMU time), the `time_offset:` sub-map of the MSCKF's
+/// YAML: a 1-D parameter block of the state, estimated as in OpenVINS (docs/msckf.md, "Time offset").
+struct TimeOffsetConfig {
+  bool enabled = false;         ///< off: the clone of a frame is the IMU pose at its stamp + initial_s
+  double initial_s = 0.0;       ///< t_d at every (re-)initialization (a known calibration, else 0), s
+  double prior_sigma_s = 0.01;  ///< 1-sigma of that initial value, s
+
+  static TimeOffsetConfig fromYaml(const ConfigNode& node);
+};
+
 /// Every parameter of the backend (the `msckf:` map of pipeline.yaml / msckf.yaml), validated on load; the
 /// Estimator copies it. Angles in rad, lengths in m, times in s, noise scales multiply the calibration's densities.
 struct MsckfConfig {
@@ -84,6 +94,7 @@ struct MsckfConfig {
   bool estimate_extrinsics = true;  ///< false: fixed at the calibration (zero covariance)
   double extrinsic_rotation_sigma_rad = 0.0175;
   double extrinsic_translation_sigma_m = 0.01;
+  TimeOffsetConfig time_offset;  ///< `time_offset:` sub-map
 
   // --- Static initialization ---------------------------------------------
   /// Still detector of the static initialization and resets (`stillness:` sub-map; block means of 0.1 s

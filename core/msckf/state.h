@@ -38,6 +38,8 @@ namespace lmsckf::msckf {
 inline constexpr int kImuDim = 21;
 inline constexpr int kCloneDim = 6;
 inline constexpr int kTheta = 0, kBg = 3, kVel = 6, kBa = 9, kPos = 12, kThetaExt = 15, kPosExt = 18;
+/// Name of the parameter block of the camera-IMU time offset t_d (1-D, s; camera stamp + t_d = IMU time).
+inline constexpr char kTimeOffsetBlock[] = "t_d_s";
 
 /// The IMU part of the filter state at t_ns (G = world, gravity along -z; I = IMU; C0 = cam0), with the
 /// cam0-IMU extrinsics it estimates; error-state order given by the k* offsets above.

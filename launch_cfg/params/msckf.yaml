@@ -34,6 +34,13 @@ estimate_extrinsics: true       # false: cam0-IMU extrinsics fixed at the calibr
 extrinsic_rotation_sigma_rad: 0.0175
 extrinsic_translation_sigma_m: 0.01
 
+# Online camera-IMU time offset t_d (camera stamp + t_d = IMU time; docs/msckf.md, "Time offset"): the clone of a
+# frame is the IMU pose at stamp + t_d. Off: t_d stays at initial_s.
+time_offset:
+  enabled: false
+  initial_s: 0.0                # at every (re-)initialization
+  prior_sigma_s: 0.01
+
 # Static initialization from a detected still window
 stillness:                      # the one stillness detector (common/stillness.h)
   window_s: 1.0

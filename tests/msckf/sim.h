@@ -35,6 +35,9 @@ struct SimConfig {
   Eigen::Vector3d b_a = Eigen::Vector3d(0.02, -0.01, 0.03);
   double outlier_fraction = 0.0;  ///< share of observations moved by outlier_px
   double outlier_px = 20.0;
+  /// Camera-IMU time offset t_d: a frame captured at IMU time t is stamped t - t_d (stamp + t_d = IMU time).
+  /// The observations do not depend on it, only the stamps do.
+  double time_offset_s = 0.0;
   unsigned seed = 7;
 };
 
@@ -111,7 +114,7 @@ class Simulator {
   const SimConfig& config() const { return cfg_; }
   std::vector<ImuSample> imu;
   std::vector<FeatureFrame> frames;
-  std::vector<Truth> frame_truth;
+  std::vector<Truth> frame_truth;  ///< at the capture time (IMU clock), frames[i].t_ns + time_offset_s
   std::vector<Eigen::Vector3d> landmarks;
 
  private:
@@ -156,7 +159,7 @@ class Simulator {
     for (int64_t t = dt_ns; t <= toNanoseconds(cfg_.duration_s) - dt_ns; t += dt_ns) {
       const Truth x = truth(toSeconds(t));
       FeatureFrame fr;
-      fr.t_ns = t + t0_ns_;
+      fr.t_ns = t + t0_ns_ - toNanoseconds(cfg_.time_offset_s);
       const Eigen::Matrix3d R_I_G = x.R_G_I.transpose();
       auto project = [&](const Eigen::Isometry3d& T_C_I, const CameraCalibration& cam, const Eigen::Vector3d& p_G,
                          Eigen::Vector2d& xy, Eigen::Vector2d& uv) {

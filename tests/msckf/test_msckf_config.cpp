@@ -52,5 +52,26 @@ TEST(MsckfConfig, DynamicInitErrorsNameTheKey) {
             "test.yaml: dynamic_init.enable: unknown key (misspelt, or not a parameter of this module)");
 }
 
+TEST(MsckfConfig, TimeOffsetSubMapIsReadAndErrorsNameTheKey) {
+  const MsckfConfig c =
+      MsckfConfig::fromYaml(ConfigNode::parse("time_offset: {enabled: true, initial_s: -0.004, prior_sigma_s: 0.02}"));
+  EXPECT_TRUE(c.time_offset.enabled);
+  EXPECT_DOUBLE_EQ(c.time_offset.initial_s, -0.004);
+  EXPECT_DOUBLE_EQ(c.time_offset.prior_sigma_s, 0.02);
+  const MsckfConfig d = MsckfConfig::fromYaml(ConfigNode());
+  EXPECT_FALSE(d.time_offset.enabled);
+  EXPECT_DOUBLE_EQ(d.time_offset.initial_s, 0.0);
+  EXPECT_DOUBLE_EQ(d.time_offset.prior_sigma_s, 0.01);
+  const MsckfConfig f = MsckfConfig::fromYamlFile(std::string(LMSCKF_SOURCE_DIR) + "/launch_cfg/params/msckf.yaml");
+  EXPECT_EQ(f.time_offset.enabled, d.time_offset.enabled);
+  EXPECT_DOUBLE_EQ(f.time_offset.initial_s, d.time_offset.initial_s);
+  EXPECT_DOUBLE_EQ(f.time_offset.prior_sigma_s, d.time_offset.prior_sigma_s);
+  EXPECT_EQ(errorOf("time_offset: {prior_sigma_s: 0}"),
+            "test.yaml: time_offset.prior_sigma_s: must be in [1e-06, 0.5], got 0");
+  EXPECT_EQ(errorOf("time_offset: {initial_s: 1}"), "test.yaml: time_offset.initial_s: must be in [-0.5, 0.5], got 1");
+  EXPECT_EQ(errorOf("time_offset: {enable: true}"),
+            "test.yaml: time_offset.enable: unknown key (misspelt, or not a parameter of this module)");
+}
+
 }  // namespace
 }  // namespace lmsckf::msckf
