@@ -60,9 +60,10 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
 
   const int64_t t0_ns = first_ns + static_cast<int64_t>(std::llround(cfg_.start_s * 200.0)) * kImuStepNs;
   const size_t n_imu = static_cast<size_t>(std::floor(duration * 200.0 + 1e-9)) + 1;
+  time_offset_ns_ = static_cast<int64_t>(std::llround(cfg_.time_offset_ms * 1e6));
   for (size_t k = 0; k < n_imu; ++k) {
     imu_stamps_.push_back(t0_ns + static_cast<int64_t>(k) * kImuStepNs);
-    if (k % kImuPerFrame == 0) frame_stamps_.push_back(imu_stamps_.back());
+    if (k % kImuPerFrame == 0) frame_stamps_.push_back(imu_stamps_.back() - time_offset_ns_);
   }
   // Fit only around the window (a long file need not be fitted whole).
   const int64_t keep_lo = t0_ns - kSToNs, keep_hi = imu_stamps_.back() + kSToNs;
@@ -125,7 +126,7 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
 }
 
 void SyntheticWorld::meterAccumulate(const Renderer& r, size_t k, double& sum, size_t& count) const {
-  const Eigen::Isometry3d T = T_W_C(0, toSeconds(frame_stamps_[k]));
+  const Eigen::Isometry3d T = T_W_C(0, captureSeconds(frame_stamps_[k]));
   for (int v = 3; v < rays_[0].height; v += 8) {
     for (int u = 3; u < rays_[0].width; u += 8) {
       const size_t i = static_cast<size_t>(v) * rays_[0].width + u;
@@ -180,7 +181,7 @@ void SyntheticWorld::renderCamera(int cam, size_t k, cv::Mat& signal) const {
   const double exp_ms = exposureMs(k);
   const int sub = subframes(k);
   const float scale = static_cast<float>(radiance_scale_ * illumination(k) * exp_ms / cfg_.sensor.exposure_ms);
-  const double t_mid = toSeconds(frame_stamps_.at(k));
+  const double t_mid = captureSeconds(frame_stamps_.at(k));
   for (int i = 0; i < sub; ++i) {
     // Sub-frames spread over the exposure, centred on the stamp.
     const double t = t_mid + ((i + 0.5) / sub - 0.5) * exp_ms * 1e-3;
@@ -210,14 +211,14 @@ StereoImages SyntheticWorld::renderStereo(size_t k) const {
 cv::Mat SyntheticWorld::renderSignal(int cam, int64_t t_ns, double factor) const {
   const Renderer r(scene_, textures_);
   cv::Mat signal;
-  r.render(rays_[cam], T_W_C(cam, toSeconds(t_ns)), static_cast<float>(radiance_scale_ * factor), signal, 0,
+  r.render(rays_[cam], T_W_C(cam, captureSeconds(t_ns)), static_cast<float>(radiance_scale_ * factor), signal, 0,
            rays_[cam].height);
   return signal;
 }
 
 std::optional<Eigen::Vector3d> SyntheticWorld::landmarkAt(int cam, const Eigen::Vector2d& uv_px, int64_t t_ns) const {
   const CameraModel& model = cam == 0 ? calib_.cam0.model : calib_.cam1.model;
-  const Eigen::Isometry3d T = T_W_C(cam, toSeconds(t_ns));
+  const Eigen::Isometry3d T = T_W_C(cam, captureSeconds(t_ns));
   SceneHit hit;
   if (!scene_.intersect(T.translation(), T.linear() * model.unproject(uv_px).normalized(), hit)) return std::nullopt;
   return hit.p_W;

@@ -6,8 +6,10 @@
 //   mav0/state_groundtruth_estimate0/data.csv                200 Hz, 17 columns, true biases
 //   mav0/body.yaml, mav0/light_profile.csv                   per frame: stamp, factor, mean grey
 //   mav0/exposure.csv                                        per frame: stamp, exposure, gain, factor, sub-frames
-// Camera stamps coincide with every 10th IMU stamp, like EuRoC. A camera
-// stamp is the middle of its exposure.
+// Camera frames are exposed at every 10th IMU stamp, like EuRoC; the middle of
+// the exposure is the capture time. Their stamps are the capture time minus the
+// camera-IMU time offset t_d (time_offset_ms, 0 by default: stamps = IMU stamps),
+// so that stamp + t_d = IMU time.
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
@@ -42,11 +44,16 @@ class SyntheticWorld {
   const LightProfile& light() const { return light_; }
   const TextureBank& textures() const { return textures_; }
 
-  /// Output stamps (ns), increasing; every 10th IMU stamp is a frame stamp.
+  /// Output stamps (ns), increasing. Frame stamps are the written camera stamps: every 10th IMU stamp minus
+  /// the time offset t_d.
   const std::vector<int64_t>& imuStamps() const { return imu_stamps_; }
   const std::vector<int64_t>& frameStamps() const { return frame_stamps_; }
-  /// Trajectory time (s) of a stamp (ns).
+  /// Trajectory time (s) of an IMU-clock stamp (ns).
   double toSeconds(int64_t t_ns) const { return static_cast<double>(t_ns - traj_.t0Ns()) * 1e-9; }
+  /// Trajectory time (s) at which the frame with camera stamp `stamp_ns` was exposed: stamp + t_d.
+  double captureSeconds(int64_t stamp_ns) const { return toSeconds(stamp_ns + time_offset_ns_); }
+  /// The time offset t_d (ns) of the written camera stamps (config time_offset_ms, rounded to 1 ns).
+  int64_t timeOffsetNs() const { return time_offset_ns_; }
   /// Noisy IMU samples with the true biases (deterministic per seed). All const
   /// methods are safe to call from several threads at once.
   const std::vector<SynthImuSample>& imuSamples() const;
@@ -55,7 +62,7 @@ class SyntheticWorld {
   Eigen::Isometry3d T_W_C(int cam, double t_s) const;
   /// Illumination factor, exposure (ms), analog gain and number of rendered
   /// sub-frames (motion blur) of frame k.
-  double illumination(size_t k) const { return light_.factor(toSeconds(frame_stamps_.at(k))); }
+  double illumination(size_t k) const { return light_.factor(captureSeconds(frame_stamps_.at(k))); }
   double exposureMs(size_t k) const;
   double gain(size_t k) const;
   int subframes(size_t k) const;
@@ -66,10 +73,10 @@ class SyntheticWorld {
   const FixedPattern& fixedPattern(int cam) const { return pattern_[cam]; }
   /// Frame k of the sequence, sensor noise applied (deterministic per seed and k).
   StereoImages renderStereo(size_t k) const;
-  /// Noise-free radiance image (DN units at unit gain) of camera `cam` at t_ns
+  /// Noise-free radiance image (DN units at unit gain) of camera `cam` at camera stamp t_ns
   /// and illumination factor `factor`, without blur.
   cv::Mat renderSignal(int cam, int64_t t_ns, double factor) const;
-  /// World point seen by pixel uv of camera `cam` at t_ns (nullopt: no hit).
+  /// World point seen by pixel uv of camera `cam` at camera stamp t_ns (nullopt: no hit).
   std::optional<Eigen::Vector3d> landmarkAt(int cam, const Eigen::Vector2d& uv_px, int64_t t_ns) const;
   /// Multiplier from scene radiance to DN (chosen so normal light gives target_mean_dn).
   float radianceScale() const { return radiance_scale_; }
@@ -86,6 +93,7 @@ class SyntheticWorld {
   LightProfile light_;
   CameraRays rays_[2];
   std::vector<int64_t> imu_stamps_, frame_stamps_;
+  int64_t time_offset_ns_ = 0;
   std::vector<SynthImuSample> imu_;
   float radiance_scale_ = 1.0f;
   FixedPattern pattern_[2];

@@ -1,6 +1,7 @@
 #include "synth/synth_config.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "synth/builtin_trajectories.h"
@@ -32,6 +33,7 @@ SynthConfig SynthConfig::fromYaml(const ConfigNode& n, const std::string& profil
   n.readInRange("start_s", c.start_s, 0.0, 1e6);
   n.readInRange("duration_s", c.duration_s, -1.0, 1e6);
   n.readInRange("knot_dt_s", c.knot_dt_s, 0.01, 1.0);
+  n.readInRange("time_offset_ms", c.time_offset_ms, -100.0, 100.0);
   n.readChoice("difficulty", c.difficulty, difficultyNames());
   const ConfigNode li = n.child("light");
   li.read("staircase", c.light.levels);
@@ -123,6 +125,8 @@ void SynthConfig::validate() const {
   if (imu.acc_bias_min_mps2 > imu.acc_bias_max_mps2) throw ConfigError("imu.acc_bias_min_mps2 > max");
   if (sensor.max_exposure_ms < sensor.exposure_ms) throw ConfigError("sensor.max_exposure_ms < exposure_ms");
   if (threads < 1) throw ConfigError("threads must be >= 1");
+  if (!(std::abs(time_offset_ms) <= 100.0))
+    throw ConfigError("time_offset_ms must be in [-100, 100], got " + std::to_string(time_offset_ms));
   if (std::find(difficultyNames().begin(), difficultyNames().end(), difficulty) == difficultyNames().end())
     throw ConfigError("difficulty: unknown preset '" + difficulty + "' (use none, easy, medium, difficult or dark)");
   if (sensor.model != "legacy" && sensor.model != "emva1288")

@@ -22,6 +22,9 @@ struct SynthConfig {
   double start_s = 0.0;          ///< window start, seconds after the trajectory's first pose
   double duration_s = 10.0;      ///< window length (<= 0: to the end of the file)
   double knot_dt_s = 0.1;        ///< spline knot spacing (smoothing of a real trajectory)
+  /// Camera-IMU time offset t_d (ms): a frame exposed at IMU time t is stamped t - t_d, so that
+  /// stamp + t_d = IMU time (the MSCKF's convention, `msckf.time_offset`). 0: stamps on IMU stamps, as EuRoC.
+  double time_offset_ms = 0.0;
 
   std::string difficulty = "medium";  ///< none | easy | medium | difficult | dark
   LightStaircase light;               ///< `light:` map; a non-empty staircase replaces the difficulty's episodes

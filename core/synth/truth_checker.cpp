@@ -9,7 +9,7 @@ SynthTruthChecker::SynthTruthChecker(const SynthConfig& config, double threshold
     : world_(std::make_unique<SyntheticWorld>(config)), threshold_px_(threshold_px) {}
 
 bool SynthTruthChecker::isOcclusionBoundary(const Eigen::Vector2d& uv_px, int64_t t_ns) const {
-  const Eigen::Isometry3d T_W_C0 = world_->T_W_C(0, world_->toSeconds(t_ns));
+  const Eigen::Isometry3d T_W_C0 = world_->T_W_C(0, world_->captureSeconds(t_ns));
   const Eigen::Isometry3d T_C0_W = T_W_C0.inverse();
   const CameraModel& m = world_->calibration().cam0.model;
   // Inverse depth, not depth: it is affine in the (undistorted) image for a
@@ -43,7 +43,7 @@ TruthFrameStats SynthTruthChecker::check(const FeatureFrame& frame) {
   const auto& stamps = world_->frameStamps();
   const auto it = std::lower_bound(stamps.begin(), stamps.end(), frame.t_ns);
   if (it != stamps.end() && *it == frame.t_ns) s.light = world_->illumination(size_t(it - stamps.begin()));
-  const double t_s = world_->toSeconds(frame.t_ns);
+  const double t_s = world_->captureSeconds(frame.t_ns);
   const Eigen::Isometry3d T_C0_W = world_->T_W_C(0, t_s).inverse();
   const Eigen::Isometry3d T_C1_W = world_->T_W_C(1, t_s).inverse();
   const StereoCalibration& c = world_->calibration();

@@ -83,7 +83,7 @@ class SynthTruthChecker {
   const SyntheticWorld& world() const { return *world_; }
   /// Over every frame checked so far.
   TruthTrackSummary trackSummary() const;
-  /// True when the scene depth around cam0 pixel uv at t_ns is discontinuous
+  /// True when the scene depth around cam0 pixel uv at camera stamp t_ns is discontinuous
   /// (ray casts at kOcclusionRadiusPx/2 and kOcclusionRadiusPx in 8
   /// directions): some sample's inverse depth is off the plane through the
   /// centre and the opposite sample by more than 2 %, and the depths span

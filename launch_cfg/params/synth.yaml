@@ -5,6 +5,7 @@ builtin: demo          # demo | circle | figure8
 start_s: 0.0           # window start after the first pose [s]
 duration_s: 10.0       # window length [s] (<= 0: to the end of traj_file)
 knot_dt_s: 0.1         # spline knot spacing [s]
+time_offset_ms: 0.0    # camera-IMU time offset t_d [ms]: images stamped t_d before their IMU capture time (stamp + t_d = IMU time)
 difficulty: medium     # none | easy | medium | difficult | dark
 light:                 # a light sweep instead of the difficulty's dark episodes
   staircase: []        # factors held step_s each, e.g. [1.0, 0.5, 0.3, 0.2, 0.1, 0.06, 0.03]; empty = off

@@ -84,6 +84,53 @@ TEST(SynthGenerate, OutputIsAEurocFolderTheReaderAccepts) {
   fs::remove_all(out);
 }
 
+TEST(SynthGenerate, TimeOffsetShiftsTheCameraStampsNotTheImages) {
+  // t_d = +10 ms: a frame exposed at IMU stamp t is written with stamp t - 10 ms (stamp + t_d = IMU time); its
+  // pixels are those of the frame exposed at t without an offset. IMU and ground truth do not move.
+  const fs::path plain = freshDir("td_plain"), shifted = freshDir("td_shifted");
+  SynthConfig cfg = clipConfig();
+  cfg.duration_s = 0.5;
+  generate(cfg, plain.string());
+  cfg.time_offset_ms = 10.0;
+  generate(cfg, shifted.string());
+  const EurocDataset a = EurocDataset::open(plain.string()), b = EurocDataset::open(shifted.string());
+  EXPECT_TRUE(b.warnings().empty());
+  ASSERT_EQ(a.cam0().size(), 11u);
+  ASSERT_EQ(b.cam0().size(), a.cam0().size());
+  ImuCsvReader imu = b.openImu();
+  ImuSample sample;
+  std::vector<int64_t> imu_ns;
+  while (imu.next(sample)) imu_ns.push_back(sample.t_ns);
+  ASSERT_EQ(imu_ns.size(), 101u);
+  for (size_t k = 0; k < b.cam0().size(); ++k) {
+    EXPECT_EQ(b.cam0()[k].t_ns + 10'000'000, imu_ns[10 * k]);
+    EXPECT_EQ(b.cam0()[k].t_ns + 10'000'000, a.cam0()[k].t_ns);
+    EXPECT_EQ(readAll(b.cam0()[k].path), readAll(a.cam0()[k].path)) << "frame " << k;
+    EXPECT_EQ(readAll(b.cam1()[k].path), readAll(a.cam1()[k].path)) << "frame " << k;
+  }
+  EXPECT_EQ(readAll(shifted / "mav0/imu0/data.csv"), readAll(plain / "mav0/imu0/data.csv"));
+  EXPECT_EQ(readAll(shifted / "mav0/state_groundtruth_estimate0/data.csv"),
+            readAll(plain / "mav0/state_groundtruth_estimate0/data.csv"));
+  const SyntheticWorld world(cfg);
+  EXPECT_EQ(world.timeOffsetNs(), 10'000'000);
+  EXPECT_DOUBLE_EQ(world.captureSeconds(world.frameStamps()[3]), world.toSeconds(world.imuStamps()[30]));
+  fs::remove_all(plain);
+  fs::remove_all(shifted);
+}
+
+TEST(SynthConfig, TimeOffsetKeyIsReadAndChecked) {
+  EXPECT_DOUBLE_EQ(SynthConfig::fromYaml(ConfigNode::parse("time_offset_ms: -7.5")).time_offset_ms, -7.5);
+  try {
+    SynthConfig::fromYaml(ConfigNode::parse("time_offset_ms: 500", "s.yaml"));
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "s.yaml: time_offset_ms: must be in [-100, 100], got 500");
+  }
+  SynthConfig c;
+  c.time_offset_ms = -250.0;  // the command line's --time-offset-ms bypasses the YAML range
+  EXPECT_THROW(c.validate(), ConfigError);
+}
+
 TEST(SynthGenerate, SameSeedGivesByteIdenticalOutput) {
   const fs::path a = freshDir("seed_a"), b = freshDir("seed_b"), c = freshDir("seed_c");
   SynthConfig cfg = clipConfig();

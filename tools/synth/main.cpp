@@ -30,6 +30,8 @@ const char* kUsage =
     "  --start S          window start, seconds after the first pose (default 0)\n"
     "  --duration S       window length in seconds (default 10; 0 = to the end of --traj)\n"
     "  --seed N           random seed (default 1); same seed -> byte-identical output\n"
+    "  --time-offset-ms X camera-IMU time offset t_d: images stamped X ms before their IMU capture time\n"
+    "                     (stamp + t_d = IMU time; default 0 = stamps on IMU stamps)\n"
     "  --blur             longer exposure in the dark (auto-exposure) -> motion blur\n"
     "  --calib DIR        EuRoC folder with mav0/{cam0,cam1,imu0}/sensor.yaml (default: embedded EuRoC)\n"
     "  --textures SPEC    texture photos: folders and/or image files separated by ':'\n"
@@ -112,6 +114,8 @@ int main(int argc, char** argv) {
         cfg.start_s = parseDouble(k, v);
       else if (k == "--duration")
         cfg.duration_s = parseDouble(k, v);
+      else if (k == "--time-offset-ms")
+        cfg.time_offset_ms = parseDouble(k, v);
       else if (k == "--seed")
         cfg.seed = static_cast<uint64_t>(parseInt(k, v));
       else if (k == "--blur")
@@ -172,6 +176,9 @@ int main(int argc, char** argv) {
                                   : "light staircase of " + std::to_string(cfg.light.levels.size()) + " levels")
             .c_str(),
         (cfg.sensor_profile.empty() ? cfg.sensor.model : cfg.sensor_profile).c_str(), s.min_clearance_m, s.wall_s);
+    if (cfg.time_offset_ms != 0.0)
+      std::printf("camera stamps = IMU capture time - %g ms (time offset t_d = %g ms: stamp + t_d = IMU time)\n",
+                  cfg.time_offset_ms, cfg.time_offset_ms);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lmsckf_synth: error: %s\n", e.what());
