@@ -37,17 +37,27 @@ Eigen::Matrix<double, kCloneDim, 1> cloneTimeOffsetJacobian(const ImuState& imu,
   return J;
 }
 
-void augmentState(FilterState& x, int64_t t_ns, const std::optional<TimeOffsetColumn>& time_offset) {
+void augmentState(FilterState& x, int64_t t_ns, const std::optional<CloneTiming>& timing) {
   const int n = x.dim();
   const Eigen::Matrix<double, kCloneDim, kImuDim> J = cloneJacobian(x.imu);
-  x.clones[t_ns] = cloneFromImu(x.imu, t_ns);
-  // New rows: J P_I* (+ J_td P_td*), new corner J P_II J^T (Mourikis eq. 16), with the t_d column when given.
+  CamState& c = x.clones[t_ns] = cloneFromImu(x.imu, t_ns);
+  Eigen::Matrix<double, kCloneDim, 1> J_td = Eigen::Matrix<double, kCloneDim, 1>::Zero();
+  if (timing) {
+    J_td = cloneTimeOffsetJacobian(x.imu, timing->w_I);
+    if (timing->dt_s != 0.0) {
+      c.update(J_td * timing->dt_s);  // the pose dt_s later, to first order
+      c.q_C0_G_null = c.q_C0_G;
+      c.p_G_C0_null = c.p_G_C0;
+    }
+  }
+  // New rows: J P_I* (+ J_td P_td*), new corner J P_II J^T (Mourikis eq. 16), with the t_d column when estimated.
   Eigen::MatrixXd JP = J * x.P.topRows(kImuDim);  // 6 x n
-  Eigen::Matrix<double, kCloneDim, kCloneDim> corner = JP.leftCols<kImuDim>() * J.transpose();
-  if (time_offset) {
-    const Eigen::Matrix<double, kCloneDim, 1> J_td = cloneTimeOffsetJacobian(x.imu, time_offset->w_I);
-    JP += J_td * x.P.row(time_offset->index);
-    corner = JP.leftCols<kImuDim>() * J.transpose() + JP.col(time_offset->index) * J_td.transpose();
+  Eigen::Matrix<double, kCloneDim, kCloneDim> corner;
+  if (timing && timing->time_offset_index >= 0) {
+    JP += J_td * x.P.row(timing->time_offset_index);
+    corner = JP.leftCols<kImuDim>() * J.transpose() + JP.col(timing->time_offset_index) * J_td.transpose();
+  } else {
+    corner = JP.leftCols<kImuDim>() * J.transpose();
   }
   x.P.conservativeResize(n + kCloneDim, n + kCloneDim);
   x.P.block(n, 0, kCloneDim, n) = JP;

@@ -316,17 +316,22 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
       return std::nullopt;
     }
   }
-  // The clone is the pose at the frame's IMU time; an initialization at the stamp is moved there too (never
-  // backwards: a negative t_d at the first frame leaves that one clone at the initialization time).
-  if (!propagateTo(std::max(imuTimeOf(t), x_.imu.t_ns))) return std::nullopt;
+  // The clone is the pose at the frame's IMU time stamp + t_d. The IMU is propagated towards it, but not past
+  // the last IMU sample beyond the stamp (a frame is released once the IMU reaches its stamp,
+  // pipeline/ordered_inputs.h: a positive t_d would extrapolate the IMU, and the samples arriving next would be
+  // lost); the rest, and a capture time before the state (a negative t_d right after an initialization at the
+  // stamp), is bridged in the clone by the camera's motion (CloneTiming).
+  const int64_t t_capture = imuTimeOf(t);
+  const int64_t t_reach = std::max(t, have_imu_ ? last_imu_t_ns_ : t);
+  if (!propagateTo(std::max(std::min(t_capture, t_reach), x_.imu.t_ns))) return std::nullopt;
   have_frame_ = true;
   last_frame_t_ns_ = t;
   ++status_.frames;
 
-  std::optional<TimeOffsetColumn> td;
-  if (const int i = x_.paramIndex(kTimeOffsetBlock); i >= 0)
-    td = TimeOffsetColumn{i, prev_imu_.gyro_radps - x_.imu.b_g};
-  augmentState(x_, t, td);
+  std::optional<CloneTiming> timing;
+  if (const int i = x_.paramIndex(kTimeOffsetBlock); i >= 0 || t_capture != x_.imu.t_ns)
+    timing = CloneTiming{prev_imu_.gyro_radps - x_.imu.b_g, toSeconds(t_capture - x_.imu.t_ns), i};
+  augmentState(x_, t, timing);
   const FrameTracks tracks = visual_.addObservations(frame);
   if (tracks.dropped > 0)
     rejectInput("features: " + std::to_string(tracks.dropped) +

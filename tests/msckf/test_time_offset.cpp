@@ -89,7 +89,7 @@ TEST(MsckfTimeOffset, AugmentationCorrelatesTheCloneWithTd) {
   const Eigen::Vector3d w_I = sim.truth(4.0).w_I;
   FilterState plain = x;
   augmentState(plain, 10);
-  augmentState(x, 10, TimeOffsetColumn{kImuDim, w_I});
+  augmentState(x, 10, CloneTiming{w_I, 0.0, kImuDim});
   const Eigen::Matrix<double, 6, 1> J_td = cloneTimeOffsetJacobian(x.imu, w_I);
   const int c = x.cloneIndex(10);
   // cov(clone, t_d) = J_td var(t_d); the clone's own covariance grows by J_td var J_td^T; the rest is unchanged.
@@ -97,6 +97,17 @@ TEST(MsckfTimeOffset, AugmentationCorrelatesTheCloneWithTd) {
   EXPECT_LT((x.P.block<6, 6>(c, c) - plain.P.block<6, 6>(c, c) - 1e-4 * J_td * J_td.transpose()).norm(), 1e-15);
   EXPECT_LT((x.P.block(c, 0, 6, kImuDim) - plain.P.block(c, 0, 6, kImuDim)).norm(), 1e-15);
   EXPECT_EQ((x.P - x.P.transpose()).norm(), 0.0);
+
+  // A capture time 10 ms after the state (the IMU did not reach it yet): the clone is bridged by the camera's
+  // motion; to first order: the rest is ~a dt^2 / 2.
+  FilterState y = plain;
+  augmentState(y, 20, CloneTiming{w_I, 0.010, -1});
+  const Eigen::Matrix<double, 6, 1> e = cloneError(y.clones.at(20), cloneFromImu(stateAt(sim, 4.010, calib), 20));
+  const Eigen::Matrix<double, 6, 1> e0 = cloneError(y.clones.at(10), cloneFromImu(stateAt(sim, 4.010, calib), 20));
+  EXPECT_GT(e0.tail<3>().norm(), 5e-3);  // the camera moved ~1 cm in those 10 ms
+  EXPECT_LT(e.tail<3>().norm(), 1e-4);
+  EXPECT_LT(e.head<3>().norm(), 3e-5);
+  EXPECT_EQ(y.clones.at(20).p_G_C0_null, y.clones.at(20).p_G_C0);
 }
 
 struct OffsetRun {
