@@ -27,6 +27,10 @@ struct CloneTiming {
   int time_offset_index = -1;  ///< covariance row of the 1-D t_d block; -1: t_d not estimated
 };
 
+/// d(clone error) / d(capture time), 6 x 1: how the cam0 pose moves with the
+/// capture time (and so with the t_d error), [R_C0_I w_I; v_G_I + R_I_G^T (w_I x p_I_C0)]
+/// (the camera's angular rate in C0 and its velocity in G). Times a clone's
+/// measurement Jacobian it is the image-plane velocity of the feature.
 Eigen::Matrix<double, kCloneDim, 1> cloneTimeOffsetJacobian(const ImuState& imu, const Eigen::Vector3d& w_I);
 
 /// Appends the clone of the current IMU pose with stamp t_ns (must be newer

@@ -78,6 +78,13 @@ void BM_MsckfFrameNoOc(benchmark::State& state) {
 }
 BENCHMARK(BM_MsckfFrameNoOc)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+void BM_MsckfFrameTimeOffset(benchmark::State& state) {
+  MsckfConfig cfg;
+  cfg.time_offset.enabled = true;
+  runSequence(state, cfg);
+}
+BENCHMARK(BM_MsckfFrameTimeOffset)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 // Chi-squared gating of the tracks that end in one frame: 30 features, each
 // seen in stereo in all 20 clones of the window (the costly case at p99).
 // Dense: H P_kk H^T per feature; cached: one Cholesky factor of P_kk shared.

@@ -213,6 +213,12 @@ int run(int argc, char** argv) {
     os << ", first pose " << toSeconds(first_pose_ns - first_frame_ns) << " s after the first frame";
   os << ", divergences " << st.divergences << ", resets " << st.resets << ", rejected inputs " << st.rejected_inputs;
   if (!st.last_divergence.empty()) os << " (last: " << st.last_divergence << ")";
+  if (st.time_offset_sigma_s > 0.0) {
+    char td[96];
+    std::snprintf(td, sizeof(td), ", time offset t_d %.3f ms (sigma %.3f ms)", 1e3 * st.time_offset_s,
+                  1e3 * st.time_offset_sigma_s);
+    os << td;
+  }
   if (!st.message.empty()) os << ", status: " << st.message;
   os << "\n";
   os << "trajectory: " << out_file << " (" << traj.size() << " poses)\n";
