@@ -74,6 +74,10 @@ EnhanceConfig EnhanceConfig::fromYaml(const ConfigNode& node) {
   dn.readInRange("min_sigma_px", np.denoise.min_sigma_px, 0.0, 4.0);
   dn.readInRange("max_sigma_px", np.denoise.max_sigma_px, 0.0, 4.0);
   dn.finish();
+  const ConfigNode ds = na.child("destripe");
+  ds.readInRange("window_px", np.destripe.window_px, 0, 1000);
+  ds.readInRange("clip_noise_factor", np.destripe.clip_noise_factor, 0.1, 100.0);
+  ds.finish();
   const ConfigNode cl = na.child("clip");
   cl.readInRange("output_noise_target", np.clip.output_noise_target, 0.1, 255.0);
   cl.readInRange("min_clip", np.clip.min_clip, 0.0, 256.0);
@@ -124,6 +128,8 @@ void EnhanceConfig::validate(const std::string& source) const {
     bad("noise_aware.clip.min_clip", "must be in [0, clahe.clip_limit]");
   if (!(np.decision.min_snr >= 0)) bad("noise_aware.decision.min_snr", "must be >= 0");
   if (!(np.decision.max_output_noise >= 0)) bad("noise_aware.decision.max_output_noise", "must be >= 0 (0 = off)");
+  if (!(np.destripe.window_px >= 0)) bad("noise_aware.destripe.window_px", "must be >= 0 (0 = off)");
+  if (!(np.destripe.clip_noise_factor > 0)) bad("noise_aware.destripe.clip_noise_factor", "must be > 0");
 }
 
 }  // namespace lmsckf::enhance

@@ -74,6 +74,14 @@ struct DenoiseParams {
   double max_sigma_px = 3.0;       ///< cap (detail loss)
 };
 
+/// kNoiseAware, row and column banding removed before the filter (BandingRemoval,
+/// noise_suppression.h): offsets from the local mean of the row / column means.
+struct DestripeParams {
+  int window_px = 16;  ///< half width of the local fit (rows / columns); 0 = off (chosen on the TUNING family)
+  /// deviations are clipped to this x the white noise after the blur
+  double clip_noise_factor = 3.0;
+};
+
 /// kNoiseAware, CLAHE clip from the noise: CLAHE's steepest tile curve has a slope
 /// of about clip_limit, so clip = output_noise_target / (noise of the homomorphic
 /// output), clamped to [min_clip, clahe.clip_limit].
@@ -96,6 +104,7 @@ struct DecisionParams {
 struct NoiseAwareParams {
   int noise_step = 8;  ///< noiseSigmaGrey sampling step (both images, input and output)
   DenoiseParams denoise;
+  DestripeParams destripe;
   NoiseClipParams clip;
   DecisionParams decision;
 };
@@ -111,7 +120,7 @@ struct EnhanceConfig {
   /// Keys: mode, homomorphic{r_h,r_l,c,d0,stretch_low_pct,stretch_high_pct,median_target,fast_downsample},
   /// clahe{clip_limit,tiles_x,tiles_y}, auto{dark_enter_mean,dark_leave_mean,sample_step},
   /// noise_aware{noise_step, denoise{target_log_noise,min_sigma_px,max_sigma_px},
-  /// clip{output_noise_target,min_clip}, decision{min_snr,max_output_noise}}.
+  /// destripe{window_px,clip_noise_factor}, clip{output_noise_target,min_clip}, decision{min_snr,max_output_noise}}.
   /// Defaults for absent keys; throws ConfigError naming the key for a bad or unknown one.
   static EnhanceConfig fromYaml(const ConfigNode& node);
   /// Cross-field checks (throws ConfigError naming the key).

@@ -46,4 +46,32 @@ class FixedPointBlur {
   cv::Mat horiz_;  ///< CV_16U, 16 x grey
 };
 
+/// Standard deviation of the row and column offsets BandingRemoval found (grey levels).
+struct BandingStats {
+  double row_sigma = 0.0;     ///< row offsets (per-frame row noise)
+  double column_sigma = 0.0;  ///< column offsets (column fixed pattern)
+};
+
+/// Removes row and column banding from a CV_16UC1 fixed-point image (kBlurScale x grey) in place. Row noise and
+/// the column fixed pattern of a CMOS sensor (EMVA 1288 row noise, column DSNU) are constant along a row or a
+/// column: a denoising blur of a few pixels leaves them nearly whole while it divides white noise by ~10, and the
+/// high-emphasis filter + CLAHE then lift them into stripes whose crossings are corners with no counterpart in
+/// the other camera. noiseSigmaGrey's second differences cannot see them either. A row's offset is the mean, over
+/// sampled columns, of each pixel's deviation from a local quadratic fit of its column over +-window_px (a smooth
+/// scene passes the fit; the offset of one row does not), clipped so that a scene edge across part
+/// of the row does not become an offset of the whole row; likewise for columns. Both are subtracted (clamped at 0),
+/// shrunk by the Wiener factor their estimation noise (noise_grey^2 / samples) leaves, so that a sensor without
+/// banding is left nearly as it is. noise_grey: the white noise of img16 in grey levels; deviations are clipped to
+/// +-clip_factor x noise_grey. Images smaller than 2 window_px + 1 are left as they are. window_px >= 1,
+/// noise_grey > 0, clip_factor > 0; CV_Assert otherwise. Reuses its buffers; not thread-safe.
+class BandingRemoval {
+ public:
+  /// Returns the banding found (the offsets' standard deviation less their estimation noise).
+  BandingStats apply(cv::Mat& img16, int window_px, double noise_grey, double clip_factor);
+
+ private:
+  std::vector<double> line_, ref_, prefix_, row_sum_, col_sum_, columns_;
+  std::vector<int> row_off_, col_off_;
+};
+
 }  // namespace lmsckf::enhance

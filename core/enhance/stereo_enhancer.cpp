@@ -112,8 +112,22 @@ bool StereoEnhancer::runNoiseAware(const cv::Mat* src, cv::Mat* dst, int n) {
   const double sigma_log = stats_.noise_sigma_in / (1.0 + pooled_median_);
   stats_.denoise_sigma_px =
       denoiseSigmaPx(sigma_log, p.denoise.target_log_noise, p.denoise.min_sigma_px, p.denoise.max_sigma_px);
-  if (stats_.denoise_sigma_px > 0) {
-    for (int i = 0; i < n; ++i) blur_.apply(src[i], stats_.denoise_sigma_px, blur16_[i]);
+  const bool destripe = p.destripe.window_px > 0;
+  // The white noise left after the blur: deviations beyond a few times it are scene, not banding.
+  const double white_grey = std::max(stats_.noise_sigma_in * blur_.noiseGain(stats_.denoise_sigma_px), 0.1);
+  if (stats_.denoise_sigma_px > 0 || destripe) {
+    for (int i = 0; i < n; ++i) {
+      if (stats_.denoise_sigma_px > 0)
+        blur_.apply(src[i], stats_.denoise_sigma_px, blur16_[i]);
+      else
+        src[i].convertTo(blur16_[i], CV_16U, kBlurScale);
+      if (destripe) {
+        const BandingStats b =
+            banding_.apply(blur16_[i], p.destripe.window_px, white_grey, p.destripe.clip_noise_factor);
+        stats_.banding.row_sigma = std::max(stats_.banding.row_sigma, b.row_sigma);
+        stats_.banding.column_sigma = std::max(stats_.banding.column_sigma, b.column_sigma);
+      }
+    }
     runHomomorphicFast(src, homo8_, n, blur16_);
   } else {
     runHomomorphicFast(src, homo8_, n);

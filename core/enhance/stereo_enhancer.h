@@ -55,7 +55,9 @@ struct EnhanceStats {
   double output_noise_bound = 0.0;
   double snr = 0.0;               ///< kNoiseAware: sqrt(max(var - sigma^2, 0)) / sigma of the pooled grey values
   double denoise_sigma_px = 0.0;  ///< kNoiseAware: blur applied before the filter (0 = none)
-  double clip_limit = 0.0;        ///< CLAHE clip limit used (0 = no CLAHE)
+  /// kNoiseAware: row / column banding removed before the filter (grey levels, the larger of the two images).
+  BandingStats banding;
+  double clip_limit = 0.0;  ///< CLAHE clip limit used (0 = no CLAHE)
 };
 
 /// Throws InputError(name, ...) unless `img` is a non-empty CV_8UC1 image.
@@ -99,6 +101,7 @@ class StereoEnhancer {
   FastHomomorphic fast_;
   StereoClahe clahe_;
   FixedPointBlur blur_;
+  BandingRemoval banding_;
   cv::Mat blur16_[2];
   double pooled_var_ = 0.0, pooled_median_ = 0.0;
   bool dark_ = false;

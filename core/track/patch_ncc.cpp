@@ -76,6 +76,20 @@ ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_v
   return r;
 }
 
+double directionalGradientZncc(const float* a, const float* b, int r, double dx, double dy, float* ga, float* gb,
+                               double min_variance) {
+  if (r < 2) return 0.0;
+  const int side = 2 * r + 1, inner = 2 * r - 1;
+  const float hx = float(0.5 * dx), hy = float(0.5 * dy);
+  for (int y = 1; y <= inner; ++y)
+    for (int x = 1; x <= inner; ++x) {
+      const int i = y * side + x, o = (y - 1) * inner + (x - 1);
+      ga[o] = hx * (a[i + 1] - a[i - 1]) + hy * (a[i + side] - a[i - side]);
+      gb[o] = hx * (b[i + 1] - b[i - 1]) + hy * (b[i + side] - b[i - side]);
+    }
+  return znccWithVariances(ga, gb, inner * inner, min_variance).zncc;
+}
+
 double patchVariance(const float* v, int n) {
   if (n <= 0) return 0.0;
   double s = 0, ss = 0;

@@ -29,6 +29,18 @@ struct ZnccResult {
 /// min_variance (a flat patch matches nothing).
 ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_variance = 1.0);
 
+/// ZNCC of the derivatives of two (2r+1)^2 patches (row-major, grey levels)
+/// along the unit direction (dx, dy), on the (2r-1)^2 interior pixels (central
+/// differences); the buffers ga, gb hold (2r-1)^2 floats each. Along the
+/// epipolar line it judges what sets the disparity: noise that differs between
+/// the two images (white, row and column noise alike) does not correlate, so
+/// it is about the share of the derivative's energy that is signal, whatever
+/// the noise's structure, and it is low when a patch has no structure across
+/// the line (an edge along it, whose position along the line the noise decides).
+/// 0 for r < 2 or a flat derivative (variance below min_variance).
+double directionalGradientZncc(const float* a, const float* b, int r, double dx, double dy, float* ga, float* gb,
+                               double min_variance = 1e-3);
+
 /// Variance factor of bilinear sampling at p: white noise of variance s^2 in
 /// the image has variance s^2 * bilinearNoiseGain(p) in a patch sampled at p
 /// (1 at integer positions, 1/4 halfway between four pixels).

@@ -180,6 +180,8 @@ void StereoPhase::acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f
   const int zr = config_.patch_window_px / 2, zn = (2 * zr + 1) * (2 * zr + 1);
   patch_a_.resize(size_t(zn));
   patch_b_.resize(size_t(zn));
+  grad_a_.resize(size_t(zn));
+  grad_b_.resize(size_t(zn));
   for (size_t i = 0; i < ctx.tracks.size(); ++i) {
     Track& t = ctx.tracks[i];
     if (!status[i] || !inImage(p1[i], img1, config_.track_border_px)) {
@@ -217,11 +219,29 @@ void StereoPhase::acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f
       ++stats.rejected_zncc_stereo;
       continue;
     }
+    if (t.id == 0 && config_.stereo_new_min_gradient_zncc > 0.0 && !gradientAgrees(img0, img1, p0[i], p1[i], t.xy0)) {
+      ++stats.rejected_gradient_stereo;
+      continue;
+    }
     t.has_cam1 = true;
     t.uv1 = p1[i];
     t.xy1 = x1;
     t.depth_m = far ? 0.0 : *depth;
   }
+}
+
+bool StereoPhase::gradientAgrees(const cv::Mat& img0, const cv::Mat& img1, const cv::Point2f& uv0,
+                                 const cv::Point2f& uv1, const Eigen::Vector2d& xy0) {
+  const int zr = config_.patch_window_px / 2;
+  if (!samplePatch(img0, uv0, zr, patch_a_.data()) || !samplePatch(img1, uv1, zr, patch_b_.data())) return true;
+  // The epipolar line of xy0 in cam1, l = E x0 (normalized coordinates): its
+  // direction (l1, -l0), in pixels through the focal lengths.
+  const Eigen::Vector3d l = E_ * xy0.homogeneous();
+  Eigen::Vector2d d(l.y() * model1_.fu(), -l.x() * model1_.fv());
+  if (!(d.norm() > 0.0)) return true;
+  d.normalize();
+  return directionalGradientZncc(patch_a_.data(), patch_b_.data(), zr, d.x(), d.y(), grad_a_.data(), grad_b_.data()) >=
+         config_.stereo_new_min_gradient_zncc;
 }
 
 void StereoPhase::rejectTemporalCam1(FrameContext& ctx, const std::vector<uint8_t>& prev_has_cam1,

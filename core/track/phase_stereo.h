@@ -9,6 +9,7 @@
 //  3. candidates only: an ambiguity re-match from a near seed
 //     (stereo_ambiguity_depth_m) and a left-right check (stereo_new_lr_check_px);
 //  4. per match: epipolar distance (E = [t]x R), depth, ZNCC of the two patches;
+//     candidates also the ZNCC of their derivatives along the epipolar line;
 //  5. two-point RANSAC on cam1 (temporal_ransac.h) for tracks matched in both
 //     frames: a bad right observation loses only its cam1 part;
 //  6. candidates without a match are reported (ctx.unmatched_new) and, with
@@ -51,6 +52,11 @@ class StereoPhase {
   /// Step 4: sets has_cam1 / uv1 / xy1 / depth_m of the matches that pass.
   void acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f>& p0, const std::vector<cv::Point2f>& p1,
                      const std::vector<uchar>& status, const std::vector<uint8_t>& ambiguous);
+  /// Step 4, candidates: the two patches' derivatives along cam0's epipolar
+  /// line of xy0 correlate at least stereo_new_min_gradient_zncc (true when a
+  /// patch does not fit in its image: the other tests judge it).
+  bool gradientAgrees(const cv::Mat& img0, const cv::Mat& img1, const cv::Point2f& uv0, const cv::Point2f& uv1,
+                      const Eigen::Vector2d& xy0);
   /// Step 5: prev_has_cam1 / prev_xy1 = last frame's cam1 observation per track.
   void rejectTemporalCam1(FrameContext& ctx, const std::vector<uint8_t>& prev_has_cam1,
                           const std::vector<Eigen::Vector2d>& prev_xy1, std::mt19937& rng) const;
@@ -62,7 +68,7 @@ class StereoPhase {
   Eigen::Matrix3d R_C1_C0_;
   Eigen::Vector3d t_C1_C0_;
   Eigen::Matrix3d E_;
-  std::vector<float> patch_a_, patch_b_;
+  std::vector<float> patch_a_, patch_b_, grad_a_, grad_b_;
 };
 
 }  // namespace lmsckf::track

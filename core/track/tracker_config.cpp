@@ -64,6 +64,7 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("stereo_min_zncc", c.stereo_min_zncc, 0.0, 1.0);
   n.readInRange("stereo_new_min_zncc", c.stereo_new_min_zncc, 0.0, 1.0);
   n.readInRange("stereo_new_lr_check_px", c.stereo_new_lr_check_px, 0.0, 100.0);
+  n.readInRange("stereo_new_min_gradient_zncc", c.stereo_new_min_gradient_zncc, 0.0, 1.0);
   n.read("require_stereo_for_new", c.require_stereo_for_new);
   c.landmark_check = LandmarkCheckConfig::fromYaml(n.child("landmark_check"));
   c.ransac = RansacConfig::fromYaml(n.child("ransac"));

@@ -141,6 +141,11 @@ struct TrackerConfig {
   /// A new feature's cam1 match tracked back into cam0 must return within
   /// this distance (px; 0 = off): left-right consistency.
   double stereo_new_lr_check_px = 0.0;
+  /// A new feature's first match: ZNCC of the two patches' derivatives along
+  /// the epipolar line (patch_ncc.h, directionalGradientZncc) at least this
+  /// (0 = off). Noise that differs between the cameras lowers it whatever its
+  /// structure; a patch whose position along the line only noise fixes fails it.
+  double stereo_new_min_gradient_zncc = 0.6;
   bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
 
   // --- Landmark check: multi-frame consistency (landmark_check.h) ----------

@@ -43,9 +43,12 @@ struct TrackerStats {
   int stereo_matched = 0;
   int stereo_lost_klt = 0;
   int rejected_epipolar = 0;
-  int rejected_depth = 0;                   ///< behind the camera / too close
-  int rejected_ambiguous = 0;               ///< new feature whose near-seeded match landed elsewhere
-  int rejected_zncc_stereo = 0;             ///< cam1 patch unlike the cam0 patch
+  int rejected_depth = 0;        ///< behind the camera / too close
+  int rejected_ambiguous = 0;    ///< new feature whose near-seeded match landed elsewhere
+  int rejected_zncc_stereo = 0;  ///< cam1 patch unlike the cam0 patch
+  /// New feature's first match whose derivatives along the epipolar line do not correlate
+  /// (stereo_new_min_gradient_zncc).
+  int rejected_gradient_stereo = 0;
   double stereo_epipolar_px_median = -1.0;  ///< over accepted matches, -1 if none
 
   // Landmark check (multi-frame consistency, landmark_check.h)

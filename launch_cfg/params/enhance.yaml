@@ -41,6 +41,9 @@ noise_aware:
     target_log_noise: 0.04  #   blur until the noise at the median grey, in ln(1 + I), falls to this
     min_sigma_px: 0.5       #   smaller blurs are skipped
     max_sigma_px: 3.0       #   cap (detail loss; the weights are sixteenths, so sigma 2 blurs like 1.6)
+  destripe:                 # row noise and column pattern removed after the blur (they survive it whole):
+    window_px: 16           #   offset = clipped deviation from a local quadratic fit over +-16 rows / columns (0 = off)
+    clip_noise_factor: 3    #   deviations beyond 3x the white noise left after the blur are scene, not banding
   clip:                     # CLAHE clip = output_noise_target / predicted noise after the homomorphic stage,
     output_noise_target: 8  #   clamped to [min_clip, clahe.clip_limit]
     min_clip: 1

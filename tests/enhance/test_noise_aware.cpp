@@ -131,6 +131,91 @@ TEST(FixedPointBlur, KeepsFlatImagesFlatAndDividesNoiseAsPredicted) {
   EXPECT_DOUBLE_EQ(denoiseSigmaPx(3.0, 0.05, 0.5, 2.0), 2.0);  // capped
 }
 
+TEST(BandingRemoval, RemovesRowAndColumnOffsetsAndKeepsTheScene) {
+  // A smooth scene (vignetting-like ramp and a blob, 16 x grey) plus row offsets
+  // (per-frame row noise) and column offsets (column fixed pattern), 0.6 and 0.4 grey.
+  const int rows = 240, cols = 320;
+  cv::Mat scene(rows, cols, CV_32F);
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < cols; ++x)
+      scene.at<float>(y, x) =
+          float(kBlurScale *
+                (20.0 + 0.02 * x + 0.01 * y +
+                 8.0 * std::exp(-((x - 150.0) * (x - 150.0) + (y - 110.0) * (y - 110.0)) / (2.0 * 30.0 * 30.0))));
+  std::mt19937 rng(3);
+  std::normal_distribution<double> row_n(0.0, 0.6 * kBlurScale), col_n(0.0, 0.4 * kBlurScale);
+  std::vector<double> ro(rows), co(cols);
+  for (double& v : ro) v = row_n(rng);
+  for (double& v : co) v = col_n(rng);
+  cv::Mat img16(rows, cols, CV_16UC1);
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < cols; ++x)
+      img16.at<uint16_t>(y, x) = cv::saturate_cast<uint16_t>(scene.at<float>(y, x) + ro[size_t(y)] + co[size_t(x)]);
+  BandingRemoval banding;
+  const BandingStats st = banding.apply(img16, 16, 0.5, 3.0);
+  EXPECT_NEAR(st.row_sigma, 0.6, 0.12);
+  EXPECT_NEAR(st.column_sigma, 0.4, 0.08);
+  // What is left against the scene: well below the banding, and no stripes.
+  cv::Mat out;
+  img16.convertTo(out, CV_32F);
+  cv::Mat diff = (out - scene) / kBlurScale;
+  cv::Mat row_mean, col_mean;
+  cv::reduce(diff, row_mean, 1, cv::REDUCE_AVG);
+  cv::reduce(diff, col_mean, 0, cv::REDUCE_AVG);
+  cv::Scalar m, sd_r, sd_c;
+  cv::meanStdDev(row_mean, m, sd_r);
+  cv::meanStdDev(col_mean, m, sd_c);
+  // What is left is the fit's own error: the neighbours' offsets inside its window
+  // (the centre weight of a 33-sample quadratic fit is 0.068: ~0.26 of the offsets' std).
+  EXPECT_LT(sd_r[0], 0.2);   // from 0.6
+  EXPECT_LT(sd_c[0], 0.13);  // from 0.4
+  // A clean smooth image is left nearly as it is (the blob is not taken for banding).
+  cv::Mat clean;
+  scene.convertTo(clean, CV_16U);
+  const cv::Mat before = clean.clone();
+  const BandingStats st_clean = banding.apply(clean, 16, 0.5, 3.0);
+  EXPECT_LT(st_clean.row_sigma, 0.05);
+  EXPECT_LT(st_clean.column_sigma, 0.05);
+  EXPECT_LE(cv::norm(clean, before, cv::NORM_INF), 1.0);  // at most one sixteenth of a grey level
+}
+
+TEST(NoiseAware, DestripingBringsABandedDarkPairCloserToItsUnbandedOutput) {
+  // The dark pair of the issue, and the same pair with row and column banding added
+  // (0.7 grey each, the REPORT camera's class): with destripe on, the enhanced banded
+  // pair is closer to the enhanced unbanded one than with it off.
+  const DarkeningModel m = darkSensor();
+  const StereoImages clean = darkPair(m, 11);
+  StereoImages banded{clean.t_ns, clean.cam0.clone(), clean.cam1.clone()};
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 0.7);
+  for (cv::Mat* img : {&banded.cam0, &banded.cam1}) {
+    std::vector<double> ro(size_t(img->rows)), co(size_t(img->cols));
+    for (double& v : ro) v = n(rng);
+    for (double& v : co) v = n(rng);
+    for (int y = 0; y < img->rows; ++y)
+      for (int x = 0; x < img->cols; ++x)
+        img->at<uint8_t>(y, x) =
+            cv::saturate_cast<uint8_t>(img->at<uint8_t>(y, x) + std::lround(ro[size_t(y)] + co[size_t(x)]));
+  }
+  EnhanceConfig on;
+  on.mode = Mode::kNoiseAware;
+  EnhanceConfig off = on;
+  off.noise_aware.destripe.window_px = 0;
+  StereoEnhancer e_on(on), e_off(off);
+  auto psnrOf = [](StereoEnhancer& e, const StereoImages& a, const StereoImages& b) {
+    const cv::Mat out_a = e.process(a).cam0.clone();
+    EXPECT_EQ(e.lastStats().decision, Decision::kEnhanced);
+    const cv::Mat out_b = e.process(b).cam0.clone();
+    return psnr(out_a, out_b);
+  };
+  const double p_on = psnrOf(e_on, banded, clean), p_off = psnrOf(e_off, banded, clean);
+  e_on.process(banded);
+  EXPECT_GT(e_on.lastStats().banding.row_sigma, 0.15);  // after the blur of ~2 px across the rows
+  EXPECT_GT(e_on.lastStats().banding.column_sigma, 0.15);
+  EXPECT_DOUBLE_EQ(e_off.lastStats().banding.row_sigma, 0.0);
+  EXPECT_GT(p_on, p_off + 2.0) << "PSNR banded vs clean output: destripe on " << p_on << " dB, off " << p_off << " dB";
+}
+
 TEST(NoiseAware, BoundsTheOutputNoiseOfANoisyDarkPairWhereCombinedDoesNot) {
   const DarkeningModel m = darkSensor();
   StereoEnhancer probe(withMode(Mode::kNoiseAware));

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "synthetic_rig.h"
 #include "track/patch_ncc.h"
 
+using lmsckf::track::directionalGradientZncc;
 using lmsckf::track::samplePatch;
 using lmsckf::track::zncc;
 using lmsckf::track::ZnccResult;
@@ -112,4 +114,44 @@ TEST(PatchNcc, NoiseAwareThresholdFollowsTheAttenuation) {
   low.zncc = 0.5;
   EXPECT_FALSE(znccAccepts(low, 0.95, 390.0, 390.0, 0.8));
   EXPECT_TRUE(znccAccepts(low, 0.95, 390.0, 390.0, 0.5));
+}
+
+TEST(PatchNcc, GradientZnccAlongTheEpipolarLineNeedsStructureAcrossIt) {
+  // 15x15 patches (r = 7). Texture seen by two cameras with independent noise:
+  // the derivatives along x correlate. An edge along x (no structure across the
+  // line) with the same noise: its x-derivatives are noise only, the ordinary
+  // ZNCC stays high but the gradient ZNCC does not.
+  const int r = 7, side = 2 * r + 1, n = side * side, inner = (2 * r - 1) * (2 * r - 1);
+  std::mt19937 rng(9);
+  std::normal_distribution<float> noise(0.f, 1.5f);
+  std::vector<float> tex(n), a(n), b(n), ga(inner), gb(inner);
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x)
+      tex[size_t(y * side + x)] = float(40.0 + 20.0 * std::sin(0.9 * x) * std::cos(0.7 * y));
+  for (int i = 0; i < n; ++i) {
+    a[size_t(i)] = tex[size_t(i)] + noise(rng);
+    b[size_t(i)] = tex[size_t(i)] + noise(rng);
+  }
+  EXPECT_GT(directionalGradientZncc(a.data(), b.data(), r, 1.0, 0.0, ga.data(), gb.data()), 0.9);
+  // The same texture shifted by 3 px along x: the derivatives no longer line up.
+  std::vector<float> shifted(n);
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x)
+      shifted[size_t(y * side + x)] = float(40.0 + 20.0 * std::sin(0.9 * (x + 3)) * std::cos(0.7 * y)) + noise(rng);
+  EXPECT_LT(directionalGradientZncc(a.data(), shifted.data(), r, 1.0, 0.0, ga.data(), gb.data()), 0.2);
+  std::vector<float> ea(n), eb(n);
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      const float edge = y < r ? 20.f : 60.f;
+      ea[size_t(y * side + x)] = edge + noise(rng);
+      eb[size_t(y * side + x)] = edge + noise(rng);
+    }
+  EXPECT_GT(zncc(ea.data(), eb.data(), n), 0.95);
+  EXPECT_LT(std::abs(directionalGradientZncc(ea.data(), eb.data(), r, 1.0, 0.0, ga.data(), gb.data())), 0.3);
+  // Across the edge (along y) the derivative is signal.
+  EXPECT_GT(directionalGradientZncc(ea.data(), eb.data(), r, 0.0, 1.0, ga.data(), gb.data()), 0.9);
+  // Flat patches and r < 2 give 0.
+  std::vector<float> flat(n, 30.f);
+  EXPECT_EQ(directionalGradientZncc(flat.data(), flat.data(), r, 1.0, 0.0, ga.data(), gb.data()), 0.0);
+  EXPECT_EQ(directionalGradientZncc(a.data(), b.data(), 1, 1.0, 0.0, ga.data(), gb.data()), 0.0);
 }

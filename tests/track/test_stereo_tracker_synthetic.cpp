@@ -250,6 +250,7 @@ TEST(StereoTrackerSynthetic, StereoZnccRejectsUnrelatedRightImage) {
   auto count = [&](double min_zncc, int& rejected) {
     TrackerConfig cfg;
     cfg.stereo_min_zncc = min_zncc;
+    cfg.stereo_new_min_gradient_zncc = 0.0;  // only the ZNCC test decides
     const TrackerStats st = statsWithUnrelatedRightImage(sc, cfg);
     rejected = st.rejected_zncc_stereo;
     return st.stereo_matched;
@@ -300,6 +301,7 @@ TEST(StereoTrackerSynthetic, LeftRightCheckRejectsUnrelatedRightImage) {
   auto count = [&](double lr_px) {
     TrackerConfig cfg;
     cfg.stereo_min_zncc = 0.0;
+    cfg.stereo_new_min_gradient_zncc = 0.0;
     cfg.stereo_new_lr_check_px = lr_px;
     return statsWithUnrelatedRightImage(sc, cfg).stereo_matched;
   };
@@ -312,4 +314,27 @@ TEST(StereoTrackerSynthetic, LeftRightCheckRejectsUnrelatedRightImage) {
   StereoTracker tracker(sc.calib, cfg);
   tracker.track(sc.frame(0));
   EXPECT_GT(tracker.lastStats().stereo_matched, 120);
+}
+
+// The gradient test of a new feature's first match (on by default): with the
+// ZNCC test off, matches of an unrelated right image pass the epipolar band;
+// their derivatives along the epipolar line do not correlate. The true right
+// image keeps its matches.
+TEST(StereoTrackerSynthetic, GradientTestRejectsUnrelatedRightImage) {
+  const RotationScene sc;
+  auto run = [&](double min_gradient_zncc) {
+    TrackerConfig cfg;
+    cfg.stereo_min_zncc = 0.0;
+    cfg.stereo_new_min_gradient_zncc = min_gradient_zncc;
+    return statsWithUnrelatedRightImage(sc, cfg);
+  };
+  const TrackerStats off = run(0.0), on = run(0.6);
+  EXPECT_GT(off.stereo_matched, 5);
+  EXPECT_EQ(off.rejected_gradient_stereo, 0);
+  EXPECT_LE(on.stereo_matched, 2);
+  EXPECT_GE(on.rejected_gradient_stereo, off.stereo_matched - 2);
+  StereoTracker tracker(sc.calib, TrackerConfig{});
+  tracker.track(sc.frame(0));
+  EXPECT_GT(tracker.lastStats().stereo_matched, 120);
+  EXPECT_LE(tracker.lastStats().rejected_gradient_stereo, 3);
 }
