@@ -145,7 +145,7 @@ struct TrackerConfig {
   /// the epipolar line (patch_ncc.h, directionalGradientZncc) at least this
   /// (0 = off). Noise that differs between the cameras lowers it whatever its
   /// structure; a patch whose position along the line only noise fixes fails it.
-  double stereo_new_min_gradient_zncc = 0.6;
+  double stereo_new_min_gradient_zncc = 0.0;
   bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
 
   // --- Landmark check: multi-frame consistency (landmark_check.h) ----------

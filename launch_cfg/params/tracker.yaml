@@ -43,7 +43,7 @@ stereo_min_depth_m: 0.1
 stereo_min_zncc: 0.92         # patch (patch_window_px) ZNCC, cam0 vs cam1 patch (0 = off)
 stereo_new_min_zncc: 0.92     # the same for a new feature's first match (occlusion-boundary corners)
 stereo_new_lr_check_px: 0.0   # a new match tracked back cam1 -> cam0 must return within this (px; 0 = off)
-stereo_new_min_gradient_zncc: 0.6  # a new match: ZNCC of the patches' derivatives along the epipolar line (0 = off); docs/tracker.md
+stereo_new_min_gradient_zncc: 0.0  # >0: a new match needs this ZNCC of the patches' derivatives along the epipolar line; 0.6 measured in docs/tracker.md
 require_stereo_for_new: true
 
 # Landmark check: each stereo track must stay one 3D point under a pose

@@ -209,7 +209,8 @@ TEST(SynthSensorProfile, ShippedFamilyFilesFollowTheRule) {
   const std::string dir = std::string(LMSCKF_SOURCE_DIR) + "/launch_cfg/params/";
   for (const std::string name :
        {"synth_mt9v034_dark", "synth_heldout_dark", "synth_sweep_mt9v034", "synth_sweep_heldout",
-        "synth_sweep_mt9v034_aelocked", "synth_sweep_mt9v034_aelocked_gain4", "synth_sweep_heldout_aelocked"}) {
+        "synth_sweep_mt9v034_aelocked", "synth_sweep_mt9v034_aelocked_gain4", "synth_sweep_mt9v034_aelocked_striped",
+        "synth_sweep_heldout_aelocked"}) {
     const SynthConfig c = SynthConfig::fromYaml(ConfigNode::loadFile(dir + name + ".yaml"));
     EXPECT_EQ(c.sensor.model, "emva1288") << name;
     EXPECT_TRUE(c.blur) << name;

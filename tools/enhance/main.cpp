@@ -131,7 +131,8 @@ int runProcess(const Args& a, const EnhanceConfig& cfg) {
   if (!a.stats_csv.empty()) {
     csv.open(a.stats_csv);
     if (!csv) throw InputError("--stats-csv", "cannot write " + a.stats_csv);
-    csv << "file,applied,decision,mean_grey,dark,snr,noise_sigma_in,noise_sigma_out,denoise_sigma_px,clip_limit\n";
+    csv << "file,applied,decision,mean_grey,dark,snr,noise_sigma_in,noise_sigma_out,denoise_sigma_px,clip_limit,"
+           "banding_row_sigma,banding_column_sigma\n";
   }
   for (size_t i = 0; i < left.size(); ++i) {
     StereoImages in;
@@ -153,7 +154,8 @@ int runProcess(const Args& a, const EnhanceConfig& cfg) {
     if (csv.is_open())
       csv << left[i].filename().string() << ',' << toString(st.applied) << ',' << toString(st.decision) << ','
           << st.mean_grey << ',' << (st.dark ? 1 : 0) << ',' << st.snr << ',' << st.noise_sigma_in << ','
-          << st.noise_sigma_out << ',' << st.denoise_sigma_px << ',' << st.clip_limit << '\n';
+          << st.noise_sigma_out << ',' << st.denoise_sigma_px << ',' << st.clip_limit << ',' << st.banding.row_sigma
+          << ',' << st.banding.column_sigma << '\n';
     if (a.timing && cfg.mode == Mode::kAuto) {
       const double t1 = threadCpuMs();
       combined.process(in);
