@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/error.h"
+#include "dds/participant_id.h"
 #include "dds/security.h"
 
 namespace lmsckf::dds {
@@ -102,29 +103,42 @@ Participant::Participant(const ParticipantConfig& config) : config_(config) {
   monitor_ = std::make_unique<PeerMonitor>(config.name, PeerMonitor::traceRequestedByEnvironment());
   fdds::DomainParticipantListener* listener = monitor_.get();
   const bool xml = !config.profile_file.empty() || std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") != nullptr;
-  if (!config.keystore.empty()) {
-    if (xml)
+  if (xml) {
+    if (!config.keystore.empty())
       throw InputError("keystore",
                        "DDS-Security from a keystore cannot be combined with a Fast DDS XML profile "
                        "(put the dds.sec.* properties into the XML instead)");
-    // Every file checked first: a bad one is refused here, by name.
-    const SecurityEnclave enclave = SecurityEnclave::inKeystore(config.keystore, config.enclave);
-    validateEnclave(enclave);
-    fdds::DomainParticipantQos qos = measuredQos(config);
-    addSecurityProperties(enclave, qos);
-    participant_ = factory->create_participant(config.domain_id, qos, listener, fdds::StatusMask::none());
-    if (participant_ == nullptr)
-      throw std::runtime_error("Fast DDS refused the DDS-Security configuration of enclave " + enclave.dir +
-                               " on domain " + std::to_string(config.domain_id) + " (its log above says why)");
-  } else if (xml && !config.profile_name.empty()) {
-    participant_ = factory->create_participant_with_profile(config.domain_id, config.profile_name, listener,
-                                                            fdds::StatusMask::none());
-  } else if (xml) {
-    participant_ = factory->create_participant(config.domain_id, factory->get_default_participant_qos(), listener,
-                                               fdds::StatusMask::none());
+    // The XML owns ports and ids: no ShmParticipantId (dds/participant_id.h).
+    participant_ = config.profile_name.empty()
+                       ? factory->create_participant(config.domain_id, factory->get_default_participant_qos(), listener,
+                                                     fdds::StatusMask::none())
+                       : factory->create_participant_with_profile(config.domain_id, config.profile_name, listener,
+                                                                  fdds::StatusMask::none());
   } else {
-    participant_ =
-        factory->create_participant(config.domain_id, measuredQos(config), listener, fdds::StatusMask::none());
+    fdds::DomainParticipantQos qos = measuredQos(config);
+    std::string enclave_dir;
+    if (!config.keystore.empty()) {
+      // Every file checked first: a bad one is refused here, by name.
+      const SecurityEnclave enclave = SecurityEnclave::inKeystore(config.keystore, config.enclave);
+      validateEnclave(enclave);
+      addSecurityProperties(enclave, qos);
+      enclave_dir = enclave.dir;
+    }
+    // Shared memory: an id whose ports no process (alive or dead) holds, so that a
+    // process started again after a crash gets fresh ports. Held until created.
+    std::unique_ptr<ShmParticipantId> id;
+    if (config.transport != TransportMode::kUdpOnly) {
+      id = std::make_unique<ShmParticipantId>(config.domain_id, qos.wire_protocol().port);
+      qos.wire_protocol().participant_id = id->id();
+      monitor_->print(id->id() < 0 ? std::string("participant id chosen by Fast DDS (no free shared-memory port found)")
+                                   : "participant id " + std::to_string(id->id()) + ", shared-memory ports " +
+                                         std::to_string(id->metatrafficPort()) + " (discovery) and " +
+                                         std::to_string(id->userPort()) + " (data)");
+    }
+    participant_ = factory->create_participant(config.domain_id, qos, listener, fdds::StatusMask::none());
+    if (participant_ == nullptr && !enclave_dir.empty())
+      throw std::runtime_error("Fast DDS refused the DDS-Security configuration of enclave " + enclave_dir +
+                               " on domain " + std::to_string(config.domain_id) + " (its log above says why)");
   }
   if (participant_ == nullptr)
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(config.domain_id));

@@ -43,6 +43,8 @@ class PeerMonitor : public eprosima::fastdds::dds::DomainParticipantListener {
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* p,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  /// One trace line ("dds-trace <t> <name>: <line>" on stderr) when tracing is on.
+  void print(const std::string& line) const;
 
  private:
   struct Peer {
@@ -51,8 +53,6 @@ class PeerMonitor : public eprosima::fastdds::dds::DomainParticipantListener {
     bool authenticated = false;
     bool refused = false;
   };
-  void print(const std::string& line) const;
-
   std::string name_;
   bool trace_;
   mutable std::mutex m_;
