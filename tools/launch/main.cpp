@@ -240,7 +240,22 @@ int run(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   say("launch", "graph " + file + ", domain " + std::to_string(g.domain_id) + ", transport " + g.transport + ", " +
                     std::to_string(procs.size()) + " processes" + (host.empty() ? "" : " on host " + host));
-  for (auto& p : procs) start(p, g, bin_dir);
+  // A component that cannot be started (binary missing, or being replaced: ETXTBSY) stops the graph
+  // the usual way, instead of the launcher dying and leaving the others running.
+  auto started = [&](Proc& p) {
+    try {
+      start(p, g, bin_dir);
+      return true;
+    } catch (const std::runtime_error& e) {
+      say("launch", std::string(e.what()) + ": stopping the graph");
+      return false;
+    }
+  };
+  for (auto& p : procs)
+    if (!started(p)) {
+      stopAll(procs, grace_s);
+      return 1;
+    }
 
   int exit_code = 0;
   bool graph_ended = false;
@@ -268,7 +283,10 @@ int run(int argc, char** argv) {
         ++p.restarts;
         say("launch", p.spec->name + " " + how + ": restart " + std::to_string(p.restarts) + "/" +
                           std::to_string(p.spec->max_restarts));
-        start(p, g, bin_dir);
+        if (!started(p)) {
+          exit_code = 1;
+          stop = true;
+        }
       } else if (clean && p.spec->ends_graph) {
         char drain[64] = "";
         if (drain_s > 0.0) std::snprintf(drain, sizeof drain, " after a %.1f s drain", drain_s);
