@@ -25,6 +25,7 @@
 #include "dds/cli_helpers.h"
 #include "dds/component.h"
 #include "dds/conversions.h"
+#include "dds/feature_ids.h"
 #include "dds/imu_bias_readers.h"
 #include "dds/input_status.h"
 #include "dds/wait_for_event.h"
@@ -111,6 +112,21 @@ int run(int argc, char** argv) {
   std::cerr << "feature_tracker: " << img0 << " + " << img1 << " + " << imu_bias.describe() << " -> " << out.topicName()
             << " (domain " << opt.dds.domain_id << ")\n";
 
+  const uint64_t id_offset = ldds::featureIdOffset(ldds::processRestarts());
+  status.setDetail("feature_id_offset", std::to_string(id_offset));
+  if (id_offset > 0)
+    std::cerr << "feature_tracker: restarted (" << ldds::processRestarts() << "): feature ids offset by " << id_offset
+              << "\n";
+  // Where every image that reached this process went (docs/reliability.md, "Frame accounting"):
+  // images in = 2 x (frames tracked + frame_drops + frames_pending) + pair_drops + rejected images.
+  auto reportFrameCounts = [&] {  // with m held
+    status.setDetail("order_drops", std::to_string(inputs.drops() + pairer.drops()));
+    status.setDetail("pair_drops", std::to_string(pairer.drops()));
+    status.setDetail("frame_drops", std::to_string(inputs.frameDrops()));
+    status.setDetail("frames_pending", std::to_string(inputs.pendingFrames()));
+    status.setDetail("transport_lost", std::to_string(r0.lost() + r1.lost()));
+    ldds::reportInputDrops(status, guard);
+  };
   std::thread worker([&] {
     uint64_t frames = 0, forced = 0;
     for (;;) {
@@ -122,7 +138,8 @@ int run(int argc, char** argv) {
       }
       try {
         if (ev.bias) tracker.setGyroBias(*ev.bias);
-        const lmsckf::FeatureFrame f = tracker.track(ev.frame);
+        lmsckf::FeatureFrame f = tracker.track(ev.frame);
+        for (auto& feature : f.features) feature.id += id_offset;
         out.write(ldds::toFeaturesMsg(f, "cam0"));
         status.countOut();
         ++frames;
@@ -139,8 +156,7 @@ int run(int argc, char** argv) {
       }
       imu_bias.reportCounts(status);
       std::lock_guard<std::mutex> lock(m);
-      status.setDetail("order_drops", std::to_string(inputs.drops() + pairer.drops()));
-      ldds::reportInputDrops(status, guard);
+      reportFrameCounts();
     }
   });
   ldds::waitForShutdown();
@@ -152,7 +168,10 @@ int run(int argc, char** argv) {
   worker.join();
   // Final totals for the last (alive=false) status.
   imu_bias.reportCounts(status);
-  ldds::reportInputDrops(status, guard);
+  {
+    std::lock_guard<std::mutex> lock(m);
+    reportFrameCounts();
+  }
   status.stop();
   return 0;
 }
