@@ -126,8 +126,19 @@ int run(int argc, char** argv) {
   status.setDetail("new_world_frame_poses", "0");
   if (restarts > 0) status.setDetail("message", "restarted: initializing again (a new world frame)");
 
+  // Where every feature message that reached this process went (docs/reliability.md, "Frame accounting"):
+  // messages in = frames_processed + frame_drops + frames_pending + rejected messages.
+  auto reportFrameCounts = [&] {  // with m held
+    status.setDetail("order_drops", std::to_string(inputs.drops()));
+    status.setDetail("frame_drops", std::to_string(inputs.frameDrops()));
+    status.setDetail("frames_pending", std::to_string(inputs.pendingFrames()));
+    status.setDetail("transport_lost", std::to_string(rf.lost()));
+    ldds::reportInputDrops(status, guard);
+  };
   std::thread worker([&] {
     uint64_t forced = 0, odometry = 0, gap_resets = 0, gap_reinits = 0;
+    // Frames given to the estimator: accepted (status `frames`, per estimator), before initialization, or refused.
+    uint64_t frames_processed = 0, frames_uninitialized = 0, frames_rejected = 0;
     int64_t last_imu_t_ns = 0;
     int last_divergences = 0, divergences_before = 0, resets_before = 0;  // *_before: of replaced estimators
     bool last_initialized = false;
@@ -170,8 +181,11 @@ int run(int argc, char** argv) {
       }
       lmsckf::msckf::Estimator& estimator = *estimator_ptr;
       if (ev.bias) estimator.addGyroBias(*ev.bias);
+      const uint64_t accepted_before = estimator.status().frames;
       auto odom = estimator.addFeatures(ev.frame);
       const auto st = estimator.status();
+      ++frames_processed;
+      if (st.frames == accepted_before) ++(st.initialized ? frames_rejected : frames_uninitialized);
       world.update(st.initialized);
       if (odom) {
         world.apply(*odom);
@@ -220,10 +234,12 @@ int run(int argc, char** argv) {
       status.setDetail("resets", std::to_string(resets_before + st.resets));
       status.setDetail("mean_frame_ms", std::to_string(st.mean_frame_ms));
       status.setDetail("released_by_timeout", std::to_string(forced));
+      status.setDetail("frames_processed", std::to_string(frames_processed));
+      status.setDetail("frames_uninitialized", std::to_string(frames_uninitialized));
+      status.setDetail("frames_rejected", std::to_string(frames_rejected));
       imu_bias.reportCounts(status);
       std::lock_guard<std::mutex> lock(m);
-      status.setDetail("order_drops", std::to_string(inputs.drops()));
-      ldds::reportInputDrops(status, guard);
+      reportFrameCounts();
     }
   });
   ldds::waitForShutdown();
@@ -235,7 +251,10 @@ int run(int argc, char** argv) {
   worker.join();
   // Final totals for the last (alive=false) status.
   imu_bias.reportCounts(status);
-  ldds::reportInputDrops(status, guard);
+  {
+    std::lock_guard<std::mutex> lock(m);
+    reportFrameCounts();
+  }
   // Late planners and the listener must get everything that was published.
   out_odom.waitForAcknowledgments(std::chrono::milliseconds(500));
   status.stop();

@@ -79,12 +79,14 @@ class OrderedInputs {
   bool pushFrame(int64_t t_ns, Frame f) {
     if ((!frames_.empty() && t_ns <= frames_.back().t_ns) || (have_frame_ && t_ns <= last_frame_out_t_ns_)) {
       ++drops_;
+      ++frame_drops_;
       return false;
     }
     frames_.push_back(Pending{t_ns, std::move(f), Clock::now()});
     while (frames_.size() > options_.max_frames) {
       frames_.pop_front();
       ++drops_;
+      ++frame_drops_;
     }
     return true;
   }
@@ -122,6 +124,8 @@ class OrderedInputs {
   }
   /// IMU samples and frames dropped (out of order, or frames beyond max_frames).
   uint64_t drops() const { return drops_; }
+  /// The frames among drops(): every frame pushed is dropped, pending or popped once.
+  uint64_t frameDrops() const { return frame_drops_; }
   size_t pendingFrames() const { return frames_.size(); }
   size_t pendingImu() const { return imu_.size(); }
 
@@ -172,6 +176,7 @@ class OrderedInputs {
   bool have_imu_ = false, have_frame_ = false, have_fed_imu_ = false, end_of_stream_ = false;
   int64_t last_imu_t_ns_ = 0, last_frame_out_t_ns_ = 0, last_fed_imu_t_ns_ = 0;
   uint64_t drops_ = 0;
+  uint64_t frame_drops_ = 0;
 };
 
 }  // namespace lmsckf::pipeline

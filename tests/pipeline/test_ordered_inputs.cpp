@@ -131,6 +131,16 @@ TEST(OrderedInputs, OutOfOrderSamplesAndFramesAreCountedDrops) {
   EXPECT_EQ(drain(in), (Tokens{"i10", "f10"}));
   EXPECT_FALSE(in.pushFrame(10 * kMs, 3));  // already released
   EXPECT_EQ(in.drops(), 3u);
+  EXPECT_EQ(in.frameDrops(), 2u);  // the IMU sample is not a frame
+}
+
+TEST(OrderedInputs, FramesBeyondMaxFramesDropTheOldestCounted) {
+  Inputs::Options o;
+  o.max_frames = 2;
+  Inputs in(o);
+  for (int i = 1; i <= 3; ++i) EXPECT_TRUE(in.pushFrame(i * 10 * kMs, i));
+  EXPECT_EQ(in.frameDrops(), 1u);
+  EXPECT_EQ(in.pendingFrames(), 2u);  // pushed = dropped + pending: every frame is accounted for
 }
 
 TEST(OrderedInputs, EndOfStreamReleasesTheWaitingFrameAndTheRemainingImu) {
