@@ -169,6 +169,17 @@ class Faults : public ::testing::Test {
     odom_reader_.reset();
     status_reader_.reset();
     participant_.reset();
+    if (HasFailure()) {
+      // Which hop stopped: every component's last status, as the test saw it.
+      std::lock_guard<std::mutex> lock(m_);
+      for (const auto& [name, st] : status_) {
+        std::printf("  last status of %s (%s): in %lu, out %lu, queue drops %lu", name.c_str(), st.state.c_str(),
+                    static_cast<unsigned long>(st.messages_in), static_cast<unsigned long>(st.messages_out),
+                    static_cast<unsigned long>(st.queue_drops));
+        for (const auto& [k, v] : st.details) std::printf(", %s %s", k.c_str(), v.c_str());
+        std::printf("\n");
+      }
+    }
     if (!HasFailure() && !dir_.empty()) fs::remove_all(dir_);
   }
 
@@ -386,6 +397,34 @@ class Faults : public ::testing::Test {
     EXPECT_LT(ate, bound_m);
   }
 
+  /// Every stereo frame the enhancer published is accounted for down to the backend (final statuses;
+  /// docs/reliability.md, "Frame accounting"): received or lost in transport at each hop, then tracked,
+  /// dropped by the ordering (late or beyond the queue), unpaired, still pending, or given to the
+  /// estimator, which accepted it, had not initialized yet or refused it. For runs without bad input.
+  void expectFramesAccountedFor() {
+    const Status& e = status_["stereo_enhancer"];
+    const Status& t = status_["feature_tracker"];
+    const Status& b = status_["msckf_backend"];
+    for (const Status* st : {&t, &b}) EXPECT_EQ(st->detail("bad_input"), 0);
+    const long enhanced = e.detail("frames"), tracked = t.detail("frames");
+    const long images_in = static_cast<long>(t.messages_in), features_in = static_cast<long>(b.messages_in);
+    std::printf(
+        "  frames: enhancer %ld -> tracker images %ld (lost %ld, unpaired %ld), tracked %ld, dropped %ld, pending %ld"
+        " -> backend %ld (lost %ld), dropped %ld, pending %ld, processed %ld = accepted %ld + before init %ld + "
+        "refused %ld\n",
+        enhanced, images_in, t.detail("transport_lost"), t.detail("pair_drops"), tracked, t.detail("frame_drops"),
+        t.detail("frames_pending"), features_in, b.detail("transport_lost"), b.detail("frame_drops"),
+        b.detail("frames_pending"), b.detail("frames_processed"), b.detail("frames"), b.detail("frames_uninitialized"),
+        b.detail("frames_rejected"));
+    EXPECT_EQ(images_in + t.detail("transport_lost"), 2 * enhanced);
+    EXPECT_EQ(images_in, 2 * (tracked + t.detail("frame_drops") + t.detail("frames_pending")) + t.detail("pair_drops"));
+    EXPECT_EQ(static_cast<long>(t.messages_out), tracked);
+    EXPECT_EQ(features_in + b.detail("transport_lost"), tracked);
+    EXPECT_EQ(features_in, b.detail("frames_processed") + b.detail("frame_drops") + b.detail("frames_pending"));
+    EXPECT_EQ(b.detail("frames_processed"),
+              b.detail("frames") + b.detail("frames_uninitialized") + b.detail("frames_rejected"));
+  }
+
   /// Bad-input counter `key` of component `c` (final status).
   long drops(const std::string& c, const std::string& key) { return status_[c].detail(key); }
   long injected(const std::string& key) { return status_["replay"].detail("injected_" + key); }
@@ -421,6 +460,7 @@ TEST_F(Faults, NoFaultBaseline) {
   finish();
   expectBackendContinuedWithAte(kAteBoundM);
   for (const char* c : {"stereo_enhancer", "feature_tracker", "msckf_backend"}) EXPECT_EQ(drops(c, "bad_input"), 0);
+  expectFramesAccountedFor();
 }
 
 TEST_F(Faults, KillEnhancer) {
@@ -442,6 +482,8 @@ TEST_F(Faults, KillTracker) {
   killComponent("feature_tracker");
   finish();
   expectBackendContinuedWithAte(kAteBoundM);
+  // The new tracker's ids cannot continue tracks of the old one still in the backend's window.
+  EXPECT_EQ(status_["feature_tracker"].detail("feature_id_offset"), 1L << 32);
 }
 
 TEST_F(Faults, KillBackendRestartsInANewWorldFrameAndThePlannerKeepsItsSubscription) {
@@ -613,6 +655,7 @@ TEST_F(Faults, BurstAt4xFor2s) {
             frames);
   std::printf("  burst: %ld frames, enhancer queue drops %ld, backend frames %ld\n", frames,
               drops("stereo_enhancer", "queue_drops"), drops("msckf_backend", "frames"));
+  expectFramesAccountedFor();
 }
 
 }  // namespace
