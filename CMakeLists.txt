@@ -61,4 +61,8 @@ if(LMSCKF_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  # Every test binary without the labels dds, graph, faults (cmake/lmsckf_helpers.cmake).
+  get_property(_core_tests GLOBAL PROPERTY LMSCKF_CORE_TEST_TARGETS)
+  add_custom_target(core_tests)
+  add_dependencies(core_tests ${_core_tests})
 endif()

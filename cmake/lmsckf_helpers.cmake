@@ -48,6 +48,11 @@ function(lmsckf_gtest)
   if(A_LABELS MATCHES "graph|faults")
     set(_lock RESOURCE_LOCK dds_graph)
   endif()
+  # Tests that need no DDS graph: the target core_tests builds them (and, through their add_dependencies, the
+  # tools they run) for the sanitizer stage of CI (tools/sanitize.sh asan-ci).
+  if(NOT A_LABELS MATCHES "dds|graph|faults")
+    set_property(GLOBAL APPEND PROPERTY LMSCKF_CORE_TEST_TARGETS ${A_NAME})
+  endif()
   include(GoogleTest)
   gtest_discover_tests(${A_NAME} DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}" ${_lock})

@@ -18,8 +18,11 @@ if(LMSCKF_SANITIZE)
   if(NOT LMSCKF_SANITIZE MATCHES "^(address,undefined|undefined,address|address|undefined|thread)$")
     message(FATAL_ERROR "LMSCKF_SANITIZE=${LMSCKF_SANITIZE}: use address,undefined or thread")
   endif()
-  # -fno-omit-frame-pointer and -g: readable stacks in the reports.
-  add_compile_options(-fsanitize=${LMSCKF_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # -fno-omit-frame-pointer and debug info: readable stacks (file:line) in the reports. Line tables alone are
+  # enough for that and build much faster than full -g (CI); -DLMSCKF_SANITIZE_DEBUG=-g for a debugger.
+  set(LMSCKF_SANITIZE_DEBUG "-gline-tables-only" CACHE STRING "Debug-info flag of the sanitizer trees")
+  add_compile_options(-fsanitize=${LMSCKF_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      ${LMSCKF_SANITIZE_DEBUG})
   add_link_options(-fsanitize=${LMSCKF_SANITIZE})
   message(STATUS "Sanitizers: ${LMSCKF_SANITIZE}")
 endif()

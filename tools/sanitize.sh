@@ -4,6 +4,10 @@
 #   tools/sanitize.sh asan   build-asan/: AddressSanitizer + UBSan (+ the libFuzzer
 #                            targets, same tree); runs every test except the
 #                            labels graph, faults and lint
+#   tools/sanitize.sh asan-ci   the same tree, sized for CI: builds only the
+#                            test binaries without the labels dds, graph, faults
+#                            (target core_tests, with the tools they run) and
+#                            the fuzz targets, and runs those tests
 #   tools/sanitize.sh tsan   build-tsan/: ThreadSanitizer; builds and runs the
 #                            multi-threaded binaries test_dds and test_graph
 # Any sanitizer report halts the process and fails its test. Extra arguments
@@ -27,6 +31,13 @@ case "$kind" in
     targets=(all)
     ctest_args=(-LE 'graph|faults|lint')
     ;;
+  asan-ci)
+    tree=build-asan
+    flags=(-DLMSCKF_SANITIZE=address,undefined -DLMSCKF_FUZZ=ON)
+    targets=(core_tests fuzz_targets)
+    # The binaries not built here appear to ctest as <binary>_NOT_BUILT.
+    ctest_args=(-LE 'dds|graph|faults|lint' -E '_NOT_BUILT$')
+    ;;
   tsan)
     tree=build-tsan
     flags=(-DLMSCKF_SANITIZE=thread)
@@ -34,17 +45,18 @@ case "$kind" in
     ctest_args=()
     ;;
   *)
-    echo "usage: tools/sanitize.sh asan|tsan [ctest args]" >&2
+    echo "usage: tools/sanitize.sh asan|asan-ci|tsan [ctest args]" >&2
     exit 2
     ;;
 esac
 
-# -O1 -g without NDEBUG: fast enough for the suite, exact stacks, and Eigen's
-# and our own asserts armed (an out-of-range index aborts instead of reading on).
+# -O1 without NDEBUG (debug info: LMSCKF_SANITIZE_DEBUG, line tables): fast
+# enough for the suite, exact stacks, and Eigen's and our own asserts armed (an
+# out-of-range index aborts instead of reading on).
 start=$(date +%s)
 echo "sanitize[$kind]: configuring $tree (clang)"
 cmake -S . -B "$tree" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DLMSCKF_WERROR=ON -DLMSCKF_BUILD_BENCH=OFF -DLMSCKF_UNITS= \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1" -DLMSCKF_WERROR=ON -DLMSCKF_BUILD_BENCH=OFF -DLMSCKF_UNITS= \
   "${launcher[@]}" "${flags[@]}" > "$tree.configure.log" 2>&1 || {
   cat "$tree.configure.log"
   exit 1

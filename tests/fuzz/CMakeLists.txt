@@ -33,6 +33,7 @@ target_compile_definitions(lmsckf_fuzz_entries PUBLIC ${_defs}
 lmsckf_gtest(NAME test_fuzz_regressions SOURCES test_fuzz_regressions.cpp DEPS lmsckf_fuzz_entries)
 
 if(LMSCKF_FUZZ)
+  add_custom_target(fuzz_targets)  # all of them (tools/sanitize.sh asan-ci)
   foreach(_e ${_entries})
     string(REPLACE ":" ";" _pair ${_e})
     list(GET _pair 0 _name)
@@ -41,6 +42,7 @@ if(LMSCKF_FUZZ)
     target_link_libraries(fuzz_${_name} PRIVATE lmsckf_fuzz_entries lmsckf_warnings)
     target_compile_definitions(fuzz_${_name} PRIVATE LMSCKF_FUZZ_ENTRY=${_fn})
     target_link_options(fuzz_${_name} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_targets fuzz_${_name})
   endforeach()
 endif()
 
