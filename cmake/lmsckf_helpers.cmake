@@ -42,6 +42,10 @@ function(lmsckf_gtest)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 300)
   endif()
+  # Sanitized code at -O1 runs several times slower (docs/quality.md): same tests, longer limits.
+  if(LMSCKF_SANITIZE)
+    math(EXPR A_TIMEOUT "${A_TIMEOUT} * 4")
+  endif()
   # Whole graphs (labels graph, faults) never run beside each other under ctest -j: two of them that drew the
   # same DDS domain would mix their streams and statuses (the other tests still run in parallel with them).
   set(_lock "")
