@@ -233,6 +233,10 @@ int run(int argc, char** argv) {
       status.setDetail("imu_gap_reinits", std::to_string(gap_reinits));
       status.setDetail("resets", std::to_string(resets_before + st.resets));
       status.setDetail("mean_frame_ms", std::to_string(st.mean_frame_ms));
+      // t_d (camera stamp + t_d = IMU time): the odometry is stamped in IMU time, a consumer pairing it with
+      // images needs it. Constant (the configured initial_s, sigma 0) unless msckf.time_offset.enabled.
+      status.setDetail("time_offset_s", std::to_string(st.time_offset_s));
+      status.setDetail("time_offset_sigma_s", std::to_string(st.time_offset_sigma_s));
       status.setDetail("released_by_timeout", std::to_string(forced));
       status.setDetail("frames_processed", std::to_string(frames_processed));
       status.setDetail("frames_uninitialized", std::to_string(frames_uninitialized));

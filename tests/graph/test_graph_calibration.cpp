@@ -27,46 +27,13 @@
 #include "dds/participant.h"
 #include "dds/topics.h"
 #include "graph/graph_test_support.h"
+#include "graph/status_watcher.h"
 
 namespace {
 
 using namespace lmsckf::test::graph;
 using namespace std::chrono_literals;
 namespace ldds = lmsckf::dds;
-
-/// The latest ComponentStatus of every component on the domain.
-class StatusWatcher {
- public:
-  struct Status {
-    std::string state;
-    std::map<std::string, std::string> details;
-  };
-  explicit StatusWatcher(ldds::Participant& p)
-      : reader_(p, ldds::rosTopic(ldds::topic::kStatus), ldds::StreamQos::estimate(10),
-                [this](const lmsckf_msgs::msg::ComponentStatus& s, const ldds::fdds::SampleInfo&) {
-                  std::lock_guard<std::mutex> lock(m_);
-                  Status& st = latest_[s.name()];
-                  st.state = s.alive() ? s.state() : "stopped";
-                  for (const auto& kv : s.details()) st.details[kv.key()] = kv.value();
-                  cv_.notify_all();
-                }) {}
-  /// Waits until `name`'s latest status satisfies `pred`; returns that status (state "" on timeout).
-  Status waitFor(const std::string& name, const std::function<bool(const Status&)>& pred,
-                 std::chrono::seconds timeout) {
-    std::unique_lock<std::mutex> lock(m_);
-    const bool ok = cv_.wait_for(lock, timeout, [&] {
-      const auto it = latest_.find(name);
-      return it != latest_.end() && pred(it->second);
-    });
-    return ok ? latest_[name] : Status{};
-  }
-
- private:
-  std::mutex m_;
-  std::condition_variable cv_;
-  std::map<std::string, Status> latest_;
-  ldds::Reader<lmsckf_msgs::msg::ComponentStatus> reader_;
-};
 
 class GraphCalibration : public ::testing::Test {
  protected:
