@@ -1,5 +1,6 @@
 // lmsckf_track draws the tracks into a video or PNG frames a person can look
-// at, and names the file when it cannot write it.
+// at, names the file when it cannot write it, and takes a known gyro bias
+// for its rotation prior.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -47,3 +48,26 @@ TEST(TrackTool, NamesAVideoItCannotWrite) {
 }
 
 }  // namespace
+
+// Real V1_01 excerpt (the platform still on the ground, the gyro bias dominates the
+// frame-to-frame rotation): EuRoC's ground-truth bias in the rotation prior cuts the
+// median gyro-prediction error from 0.72 px (raw gyro) to 0.04 px.
+TEST(TrackTool, AGivenGyroBiasIsSubtractedInTheRotationPrior) {
+  const std::string data = "--dataset " + lmsckf::test::testDataDir() + "/euroc_v101_excerpt --out " +
+                           (fs::temp_directory_path() / "lmsckf_track_bias.csv").string();
+  auto predictionError = [](const std::string& out) {
+    const size_t at = out.find("gyro-prediction error ");
+    return at == std::string::npos ? -1.0 : std::stod(out.substr(at + 22));
+  };
+  const auto raw = lmsckf::test::runTool("lmsckf_track", data);
+  const auto corrected = lmsckf::test::runTool("lmsckf_track", data + " --gyro-bias -0.00224703,0.0215352,0.0770299");
+  ASSERT_EQ(raw.rc, 0) << raw.out;
+  ASSERT_EQ(corrected.rc, 0) << corrected.out;
+  EXPECT_GT(predictionError(raw.out), 0.5) << raw.out;
+  EXPECT_GE(predictionError(corrected.out), 0.0) << corrected.out;
+  EXPECT_LT(predictionError(corrected.out), 0.1) << corrected.out;
+
+  const auto bad = lmsckf::test::runTool("lmsckf_track", data + " --gyro-bias 1,2");
+  EXPECT_EQ(bad.rc, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--gyro-bias '1,2': expected three finite numbers"), std::string::npos) << bad.out;
+}

@@ -9,6 +9,8 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -39,6 +41,8 @@ void usage() {
                "  --frames DIR       write PNGs with the tracks drawn (every --frames-every frame, default 1)\n"
                "  --max-frames N     stop after N stereo frames\n"
                "  --no-imu           ignore the IMU (tracking without the gyro prior)\n"
+               "  --gyro-bias X,Y,Z  constant gyro bias (rad/s, IMU frame) subtracted in the rotation prior\n"
+               "                     (default 0: the raw gyro; in L-MSCKF the bias corrector supplies it)\n"
                "  --synth-truth FILE the SynthConfig YAML that made a lmsckf_synth DATASET: check every track\n"
                "                     against the true geometry (reprojection > --truth-px, default 2)\n"
                "  --truth-out FILE   per-frame truth statistics (CSV)\n"
@@ -58,6 +62,7 @@ int main(int argc, char** argv) {
   double truth_px = 2.0;
   long max_frames = -1, frames_every = 1;
   bool use_imu = true;
+  std::optional<Eigen::Vector3d> gyro_bias_radps;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -83,7 +88,17 @@ int main(int argc, char** argv) {
       max_frames = std::stol(value());
     else if (a == "--no-imu")
       use_imu = false;
-    else if (a == "--synth-truth")
+    else if (a == "--gyro-bias") {
+      const std::string v = value();
+      Eigen::Vector3d b;
+      char c1 = 0, c2 = 0;
+      std::istringstream is(v);
+      if (!(is >> b.x() >> c1 >> b.y() >> c2 >> b.z()) || c1 != ',' || c2 != ',' || !is.eof() || !b.allFinite()) {
+        std::cerr << "lmsckf_track: --gyro-bias '" << v << "': expected three finite numbers X,Y,Z in rad/s\n";
+        return 2;
+      }
+      gyro_bias_radps = b;
+    } else if (a == "--synth-truth")
       truth_file = value();
     else if (a == "--truth-out")
       truth_out = value();
@@ -113,6 +128,12 @@ int main(int argc, char** argv) {
         config_file.empty() ? lmsckf::track::TrackerConfig{}
                             : lmsckf::track::TrackerConfig::fromYaml(lmsckf::ConfigNode::loadFile(config_file));
     lmsckf::track::StereoTracker tracker(ds.calibration(), cfg);
+    if (gyro_bias_radps) {
+      lmsckf::GyroBiasEstimate b;
+      b.bias_radps = *gyro_bias_radps;
+      b.valid = true;
+      tracker.setGyroBias(b);
+    }
 #ifdef LMSCKF_TRACK_WITH_ENHANCER
     std::optional<lmsckf::enhance::StereoEnhancer> enhancer;
     if (!enhance_file.empty())
