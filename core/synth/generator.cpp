@@ -77,7 +77,8 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
   // IMU computed up front (a few ms) so a const world is safe to share between threads.
   imu_ = synthesizeImu(traj_, calib_.imu.T_B_I, imu_stamps_, 200.0, cfg_.imu, cfg_.seed);
 
-  textures_ = TextureBank::load(cfg_.textures_dir.empty() ? defaultTexturesDir() : cfg_.textures_dir, cfg_.seed);
+  textures_ = TextureBank::load(cfg_.textures_dir.empty() ? defaultTexturesDir() : cfg_.textures_dir, cfg_.seed,
+                                cfg_.texture_smoothing_texels);
 
   // The scene keeps its clearance from the body and from both cameras.
   std::vector<Eigen::Vector3d> path;

@@ -49,6 +49,7 @@ SynthConfig SynthConfig::fromYaml(const ConfigNode& n, const std::string& profil
   n.readInRange("blur_subframes_max", c.blur_subframes_max, 1, 32);
   n.read("calib_dir", c.calib_dir);
   n.read("textures_dir", c.textures_dir);
+  n.readInRange("texture_smoothing_texels", c.texture_smoothing_texels, 0.0, 64.0);
   n.readInRange("threads", c.threads, 1, 256);
   n.read("force", c.force);
   n.readInRange("png_compression", c.png_compression, 0, 9);

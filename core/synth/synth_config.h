@@ -35,9 +35,12 @@ struct SynthConfig {
 
   std::string calib_dir;     ///< EuRoC folder (or mav0) with sensor.yaml files; empty = embedded EuRoC
   std::string textures_dir;  ///< photos: folders and/or image files separated by ':'; empty = tools/synth/textures
-  int threads = 2;           ///< render threads
-  bool force = false;        ///< allow writing into a non-empty output folder (replaces its mav0)
-  int png_compression = 1;   ///< 0..9 (1: fast, about 1.4x larger than 9)
+  /// Gaussian low-pass of every photograph (sigma in texels; a texture is 512 texels across `scene` face
+  /// scale, 2 m by default: 1 texel ~ 4 mm): a scene of smooth surfaces with few corners. 0 = the photos as they are.
+  double texture_smoothing_texels = 0.0;
+  int threads = 2;          ///< render threads
+  bool force = false;       ///< allow writing into a non-empty output folder (replaces its mav0)
+  int png_compression = 1;  ///< 0..9 (1: fast, about 1.4x larger than 9)
 
   /// "" (the `sensor` keys alone) | mt9v034 | heldout: sets every `sensor` key and `blur`
   /// first; keys given beside it override the profile's values.

@@ -8,7 +8,7 @@
 
 namespace lmsckf::synth {
 
-MipTexture::MipTexture(const cv::Mat& image, std::string name) : name_(std::move(name)) {
+MipTexture::MipTexture(const cv::Mat& image, std::string name, double smoothing_texels) : name_(std::move(name)) {
   cv::Mat grey;
   if (image.channels() == 3) {
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
@@ -22,6 +22,8 @@ MipTexture::MipTexture(const cv::Mat& image, std::string name) : name_(std::move
   cv::Mat sq = grey(cv::Rect((grey.cols - side) / 2, (grey.rows - side) / 2, side, side));
   cv::Mat l0;
   cv::resize(sq, l0, cv::Size(kSize, kSize), 0, 0, side >= kSize ? cv::INTER_AREA : cv::INTER_CUBIC);
+  if (smoothing_texels > 0.0)
+    cv::GaussianBlur(l0, l0, cv::Size(0, 0), smoothing_texels, smoothing_texels, cv::BORDER_REFLECT);
   mean_ = static_cast<float>(cv::mean(l0)[0] / 255.0);
   levels_.push_back(l0);
   while (levels_.back().cols > 1) {
@@ -103,13 +105,13 @@ std::vector<std::string> textureFiles(const std::string& spec) {
   return out;
 }
 
-TextureBank TextureBank::load(const std::string& spec, uint64_t seed) {
+TextureBank TextureBank::load(const std::string& spec, uint64_t seed, double smoothing_texels) {
   namespace fs = std::filesystem;
   TextureBank bank;
   for (const std::string& f : textureFiles(spec)) {
     const cv::Mat img = cv::imread(f, cv::IMREAD_GRAYSCALE);
     if (img.empty() || img.cols < 16 || img.rows < 16) continue;  // unreadable: skip, never fail
-    bank.textures_.emplace_back(img, fs::path(f).filename().string());
+    bank.textures_.emplace_back(img, fs::path(f).filename().string(), smoothing_texels);
   }
   if (bank.textures_.empty()) return procedural(seed);
   return bank;

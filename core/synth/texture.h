@@ -13,8 +13,9 @@ namespace lmsckf::synth {
 class MipTexture {
  public:
   static constexpr int kSize = 512;  ///< level-0 size (square, power of two)
-  /// From any grey or colour image: centre square crop, resized to kSize.
-  explicit MipTexture(const cv::Mat& image, std::string name = "");
+  /// From any grey or colour image: centre square crop, resized to kSize, then low-passed by a
+  /// Gaussian of `smoothing_texels` (sigma in level-0 texels, mirrored borders as the tiling; 0 = none).
+  explicit MipTexture(const cv::Mat& image, std::string name = "", double smoothing_texels = 0.0);
   /// Trilinear sample at texture coordinates (u, v) (1 = one texture width),
   /// with `footprint_texels` = pixel footprint measured in level-0 texels.
   /// Returns reflectance in [0, 1].
@@ -39,9 +40,9 @@ std::vector<std::string> textureFiles(const std::string& spec);
 /// no image, so that the generator never fails for lack of textures.
 class TextureBank {
  public:
-  /// The readable images of `spec` (others, and images smaller than 16x16, are skipped); procedural(seed)
-  /// when none remains.
-  static TextureBank load(const std::string& spec, uint64_t seed);
+  /// The readable images of `spec` (others, and images smaller than 16x16, are skipped), each low-passed by
+  /// `smoothing_texels` (MipTexture); procedural(seed) when none remains (never smoothed).
+  static TextureBank load(const std::string& spec, uint64_t seed, double smoothing_texels = 0.0);
   /// `count` generated textures, deterministic per `seed`.
   static TextureBank procedural(uint64_t seed, int count = 8);
   size_t size() const { return textures_.size(); }

@@ -17,6 +17,7 @@ blur: false            # auto-exposure in the dark -> motion blur
 blur_subframes_max: 6
 calib_dir: ""          # EuRoC folder with sensor.yaml files; empty = embedded EuRoC calibration
 textures_dir: ""       # folders and/or image files separated by ':'; empty = tools/synth/textures of the checkout
+texture_smoothing_texels: 0.0  # Gaussian low-pass (sigma, texels of 512 per texture) of every photo: smooth surfaces, few corners
 threads: 2
 force: false
 png_compression: 1
