@@ -85,6 +85,7 @@ EnhanceConfig EnhanceConfig::fromYaml(const ConfigNode& node) {
   const ConfigNode de = na.child("decision");
   de.readInRange("min_snr", np.decision.min_snr, 0.0, 1000.0);
   de.readInRange("max_output_noise", np.decision.max_output_noise, 0.0, 255.0);
+  de.readInRange("transition_frames", np.decision.transition_frames, 0, 100);
   de.finish();
   na.finish();
 

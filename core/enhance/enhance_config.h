@@ -98,6 +98,11 @@ struct NoiseClipParams {
 struct DecisionParams {
   double min_snr = 0.5;            ///< dimensionless signal-to-noise ratio
   double max_output_noise = 24.0;  ///< grey levels; 0 = no output check
+  /// Switching between raw and enhanced output cross-fades over this many pairs (0 = a cut). A cut changes
+  /// every patch's appearance in one frame, and the tracker's appearance tests (temporal ZNCC, forward-backward)
+  /// then end most tracks at once. Fades in when the pair turns enhanced, out when the light returns
+  /// (not_dark); a pair without signal or too noisy when enhanced is cut to raw at once.
+  int transition_frames = 0;
 };
 
 /// Options of Mode::kNoiseAware.
@@ -120,7 +125,7 @@ struct EnhanceConfig {
   /// Keys: mode, homomorphic{r_h,r_l,c,d0,stretch_low_pct,stretch_high_pct,median_target,fast_downsample},
   /// clahe{clip_limit,tiles_x,tiles_y}, auto{dark_enter_mean,dark_leave_mean,sample_step},
   /// noise_aware{noise_step, denoise{target_log_noise,min_sigma_px,max_sigma_px},
-  /// destripe{window_px,clip_noise_factor}, clip{output_noise_target,min_clip}, decision{min_snr,max_output_noise}}.
+  /// destripe{window_px,clip_noise_factor}, clip{output_noise_target,min_clip}, decision{min_snr,max_output_noise,transition_frames}}.
   /// Defaults for absent keys; throws ConfigError naming the key for a bad or unknown one.
   static EnhanceConfig fromYaml(const ConfigNode& node);
   /// Cross-field checks (throws ConfigError naming the key).

@@ -1,5 +1,6 @@
 #include "enhance/stereo_enhancer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -96,18 +97,16 @@ double StereoEnhancer::homomorphicNoiseGain() const {
   return grey_per_code * code_per_h * cfg_.homomorphic.r_h / (1.0 + pooled_median_);
 }
 
-bool StereoEnhancer::runNoiseAware(const cv::Mat* src, cv::Mat* dst, int n) {
+bool StereoEnhancer::runNoiseAware(const cv::Mat* src, cv::Mat* dst, int n, bool compute_always) {
   const NoiseAwareParams& p = cfg_.noise_aware;
   const double sigma = std::max(stats_.noise_sigma_in, 1e-6);
   stats_.snr = std::sqrt(std::max(pooled_var_ - sigma * sigma, 0.0)) / sigma;
-  if (!dark_) {
-    stats_.decision = Decision::kNotDark;
+  stats_.decision = !dark_                            ? Decision::kNotDark
+                    : stats_.snr < p.decision.min_snr ? Decision::kNoSignal
+                                                      : Decision::kEnhanced;
+  // A fade-out (the light came back) still needs the enhanced pair; a pair without signal is cut at once.
+  if (stats_.decision != Decision::kEnhanced && !(compute_always && stats_.decision == Decision::kNotDark))
     return false;
-  }
-  if (stats_.snr < p.decision.min_snr) {
-    stats_.decision = Decision::kNoSignal;
-    return false;
-  }
   // Noise in the log domain at the median grey: the slope of ln(1 + I) is 1 / (1 + I).
   const double sigma_log = stats_.noise_sigma_in / (1.0 + pooled_median_);
   stats_.denoise_sigma_px =
@@ -147,7 +146,25 @@ bool StereoEnhancer::runNoiseAware(const cv::Mat* src, cv::Mat* dst, int n) {
     stats_.decision = Decision::kTooNoisy;
     return false;
   }
-  stats_.decision = Decision::kEnhanced;
+  return stats_.decision == Decision::kEnhanced;
+}
+
+bool StereoEnhancer::crossFade(const cv::Mat* src, cv::Mat* dst, int n, bool enhanced) {
+  const int frames = cfg_.noise_aware.decision.transition_frames;
+  if (frames <= 0)
+    blend_ = enhanced ? 1.0 : 0.0;
+  else if (enhanced)
+    blend_ = std::min(1.0, blend_ + 1.0 / frames);
+  else if (stats_.decision == Decision::kNotDark)
+    blend_ = std::max(0.0, blend_ - 1.0 / frames);
+  else
+    blend_ = 0.0;  // no signal, or too noisy: nothing of it is worth showing
+  stats_.blend = blend_;
+  if (blend_ <= 0.0) return false;
+  if (blend_ < 1.0) {
+    for (int i = 0; i < n; ++i) cv::addWeighted(src[i], 1.0 - blend_, dst[i], blend_, 0.0, dst[i]);
+    stats_.noise_sigma_out = noiseOf(dst, n);
+  }
   return true;
 }
 
@@ -221,7 +238,7 @@ StereoImages StereoEnhancer::process(const StereoImages& in) {
       stats_.clip_limit = cfg_.clahe.clip_limit;
       break;
     case Mode::kNoiseAware:
-      if (!runNoiseAware(src, dst, n)) {
+      if (!crossFade(src, dst, n, runNoiseAware(src, dst, n, /*compute_always=*/blend_ > 0.0))) {
         dst[0] = in.cam0;
         dst[1] = in.cam1;
         stats_.applied = Mode::kBypass;

@@ -58,6 +58,9 @@ struct EnhanceStats {
   /// kNoiseAware: row / column banding removed before the filter (grey levels, the larger of the two images).
   BandingStats banding;
   double clip_limit = 0.0;  ///< CLAHE clip limit used (0 = no CLAHE)
+  /// kNoiseAware: weight of the enhanced image in the output, (1 - blend) x raw + blend x enhanced
+  /// (noise_aware.decision.transition_frames; 0 = raw, 1 = enhanced).
+  double blend = 0.0;
 };
 
 /// Throws InputError(name, ...) unless `img` is a non-empty CV_8UC1 image.
@@ -83,13 +86,19 @@ class StereoEnhancer {
   /// Statistics of the last process() call.
   const EnhanceStats& lastStats() const { return stats_; }
   const EnhanceConfig& config() const { return cfg_; }
-  /// Forgets kAuto's state (back to "bright").
-  void reset() { dark_ = false; }
+  /// Forgets the hysteresis and cross-fade state (back to "bright", raw output).
+  void reset() {
+    dark_ = false;
+    blend_ = 0.0;
+  }
 
  private:
   void runHomomorphicFast(const cv::Mat* in, cv::Mat* out, int n, const cv::Mat* mapped = nullptr);
-  /// Mode::kNoiseAware on src -> dst; returns false when the pair is to be passed through.
-  bool runNoiseAware(const cv::Mat* src, cv::Mat* dst, int n);
+  /// Mode::kNoiseAware on src -> dst; returns false when the pair is to be passed through. With
+  /// `compute_always` dst gets the enhanced pair also when the decision is not_dark (a fade-out).
+  bool runNoiseAware(const cv::Mat* src, cv::Mat* dst, int n, bool compute_always);
+  /// The cross-fade after runNoiseAware (dst holds the enhanced pair when blend_ > 0); false: pass through.
+  bool crossFade(const cv::Mat* src, cv::Mat* dst, int n, bool enhanced);
   /// d(8-bit homomorphic output)/d(input grey) at the pooled median (after runHomomorphicFast).
   double homomorphicNoiseGain() const;
   void poolStats(const cv::Mat* in, int n);
@@ -105,6 +114,7 @@ class StereoEnhancer {
   cv::Mat blur16_[2];
   double pooled_var_ = 0.0, pooled_median_ = 0.0;
   bool dark_ = false;
+  double blend_ = 0.0;  ///< kNoiseAware cross-fade weight of the enhanced image
   EnhanceStats stats_;
   std::vector<uint32_t> hist_;
   std::vector<uint8_t> code_lut_;

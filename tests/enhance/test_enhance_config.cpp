@@ -71,7 +71,7 @@ TEST(EnhanceConfig, ReadsAndValidatesTheNoiseAwareKeys) {
   const EnhanceConfig c = EnhanceConfig::fromYaml(ConfigNode::parse(
       "mode: noise_aware\nnoise_aware:\n  noise_step: 2\n  denoise: {target_log_noise: 0.1, min_sigma_px: 0.3, "
       "max_sigma_px: 1.5}\n  clip: {output_noise_target: 6, min_clip: 1.5}\n  decision: {min_snr: 2, "
-      "max_output_noise: 20}\n"));
+      "max_output_noise: 20, transition_frames: 3}\n"));
   EXPECT_EQ(c.mode, Mode::kNoiseAware);
   EXPECT_EQ(c.noise_aware.noise_step, 2);
   EXPECT_DOUBLE_EQ(c.noise_aware.denoise.target_log_noise, 0.1);
@@ -81,6 +81,10 @@ TEST(EnhanceConfig, ReadsAndValidatesTheNoiseAwareKeys) {
   EXPECT_DOUBLE_EQ(c.noise_aware.clip.min_clip, 1.5);
   EXPECT_DOUBLE_EQ(c.noise_aware.decision.min_snr, 2.0);
   EXPECT_DOUBLE_EQ(c.noise_aware.decision.max_output_noise, 20.0);
+  EXPECT_EQ(c.noise_aware.decision.transition_frames, 3);
+  EXPECT_NE(configErrorOf("noise_aware: {decision: {transition_frames: -1}}\n")
+                .find("noise_aware.decision.transition_frames"),
+            std::string::npos);
 
   EXPECT_NE(
       configErrorOf("noise_aware: {denoise: {target_log_noise: 0}}\n").find("noise_aware.denoise.target_log_noise"),

@@ -296,6 +296,60 @@ TEST(NoiseAware, DecidesPerPair) {
   EXPECT_EQ(out.cam0.data, dark.cam0.data);
 }
 
+TEST(NoiseAware, CrossFadesBetweenRawAndEnhancedOverTransitionFrames) {
+  EnhanceConfig cfg = withMode(Mode::kNoiseAware);
+  StereoEnhancer cut(cfg);  // transition_frames 0: the enhanced pair itself
+  cfg.noise_aware.decision.transition_frames = 4;
+  StereoEnhancer fade(cfg);
+  const StereoImages dark = darkPair(darkSensor(), 1);
+  const cv::Mat enhanced = cut.process(dark).cam0.clone();
+  ASSERT_EQ(cut.lastStats().decision, Decision::kEnhanced);
+  auto maxDiff = [](const cv::Mat& a, const cv::Mat& b) {
+    double m = 0.0;
+    cv::minMaxLoc(cv::abs(a - b) + cv::abs(b - a), nullptr, &m);
+    return m;
+  };
+  // Fading in: 1/4, 2/4, 3/4 of the enhanced pair, then the enhanced pair.
+  for (int k = 1; k <= 4; ++k) {
+    const cv::Mat out = fade.process(dark).cam0;
+    const double w = k / 4.0;
+    EXPECT_DOUBLE_EQ(fade.lastStats().blend, w);
+    EXPECT_TRUE(fade.lastStats().enhanced);
+    EXPECT_EQ(fade.lastStats().decision, Decision::kEnhanced);
+    cv::Mat expected;
+    cv::addWeighted(dark.cam0, 1.0 - w, enhanced, w, 0.0, expected);
+    EXPECT_LE(maxDiff(out, expected), 1.0) << "frame " << k;
+  }
+  // The light returns: fading out over 4 pairs (the enhanced image of the bright pair, less and less of it).
+  StereoImages bright;
+  bright.cam0 = excerpt(0, 0);
+  bright.cam1 = excerpt(1, 0);
+  for (int k = 3; k >= 1; --k) {
+    const cv::Mat out = fade.process(bright).cam0;
+    EXPECT_EQ(fade.lastStats().decision, Decision::kNotDark);
+    EXPECT_DOUBLE_EQ(fade.lastStats().blend, k / 4.0);
+    EXPECT_TRUE(fade.lastStats().enhanced);
+    EXPECT_GT(maxDiff(out, bright.cam0), 2.0);
+  }
+  StereoImages out = fade.process(bright);
+  EXPECT_EQ(fade.lastStats().blend, 0.0);
+  EXPECT_FALSE(fade.lastStats().enhanced);
+  EXPECT_EQ(out.cam0.data, bright.cam0.data);  // passed through again
+  // Half faded in, then a pair without signal (a lens cap): raw at once, no fade.
+  fade.process(dark);
+  fade.process(dark);
+  ASSERT_DOUBLE_EQ(fade.lastStats().blend, 0.5);
+  StereoImages cap;
+  cap.cam0 = cv::Mat(480, 752, CV_8UC1);
+  cap.cam1 = cv::Mat(480, 752, CV_8UC1);
+  cv::randn(cap.cam0, 8, 2.5);
+  cv::randn(cap.cam1, 8, 2.5);
+  out = fade.process(cap);
+  EXPECT_EQ(fade.lastStats().decision, Decision::kNoSignal);
+  EXPECT_EQ(fade.lastStats().blend, 0.0);
+  EXPECT_EQ(out.cam0.data, cap.cam0.data);
+}
+
 TEST(NoiseAware, IdenticalContentGivesIdenticalOutput) {
   StereoImages in;
   in.cam0 = darkenImage(excerpt(0, 0), darkSensor(), 1);
