@@ -5,9 +5,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <thread>
 
 #include "common/error.h"
 #include "dds/conversions.h"
@@ -219,7 +222,8 @@ void StatusReporter::giveUpOnStalledHandshakes(bool any_peer) const {
   if (!any_peer)
     stalled.erase(std::remove_if(stalled.begin(), stalled.end(), [](const std::string& n) { return n != "replay"; }),
                   stalled.end());
-  if (stalled.empty()) return;
+  static std::atomic<bool> leaving{false};  // one shutdown per process
+  if (stalled.empty() || leaving.exchange(true)) return;
   // Fast DDS has no call to restart one handshake; a new process has a new
   // participant and handshakes afresh. Nothing is lost: not ready yet means
   // nothing was processed.
@@ -230,7 +234,19 @@ void StatusReporter::giveUpOnStalledHandshakes(bool any_peer) const {
                "2.9 stall, docs/dds.md): exiting with %d so that lmsckf_launch starts this process again\n",
                name_.c_str(), names.c_str(), participant_.config().handshake_stall_s, kExitHandshakeStalled);
   std::fflush(stderr);
-  _exit(kExitHandshakeStalled);
+  // Leave through main's ordinary shutdown: deleting the participant sends
+  // its dispose, so every peer drops its endpoints at once. After a bare
+  // _exit the peers kept them matched until the lease ran out (20 s): a
+  // listener stayed "ready" on the dead backend's odometry writer while the
+  // replay ran and never heard of the new backend (docs/dds.md, "Handshake
+  // stalls"). The exit status stays kExitHandshakeStalled, also if the
+  // shutdown hangs.
+  std::atexit([] { _exit(kExitHandshakeStalled); });
+  std::thread([] {
+    std::this_thread::sleep_for(std::chrono::seconds(5));
+    _exit(kExitHandshakeStalled);
+  }).detach();
+  requestShutdown();
 }
 
 void StatusReporter::loop() {
@@ -239,18 +255,24 @@ void StatusReporter::loop() {
   Clock::time_point next_periodic = Clock::now() + period;
   std::unique_lock<std::mutex> lock(m_);
   while (!stop_) {
-    const bool polling = state_ == "waiting" && ready_check_;
+    // "ready" before the first input is a promise that the data path is
+    // matched: re-checked, so a peer that left (its writer unmatched) puts
+    // this component back to "waiting" and a lossless replay waits again.
+    const bool polling = (state_ == "waiting" || (state_ == "ready" && !had_input_)) && ready_check_;
     const Clock::time_point wake =
         polling ? std::min(next_periodic, Clock::now() + std::chrono::milliseconds(50)) : next_periodic;
     cv_.wait_until(lock, wake, [&] { return stop_ || dirty_; });
     if (stop_) break;
-    if (state_ == "waiting" && ready_check_) {
+    if (polling) {
       auto check = ready_check_;
       lock.unlock();
       const bool ready = check();
       lock.lock();
       if (ready && state_ == "waiting") {
         state_ = "ready";
+        dirty_ = true;
+      } else if (!ready && state_ == "ready" && !had_input_) {
+        state_ = "waiting";
         dirty_ = true;
       }
     }

@@ -98,10 +98,14 @@ class StatusReporter {
   /// While the state is "waiting", `check` is polled every 50 ms; once it
   /// holds (every reader/writer of the data path matched) the state becomes
   /// "ready". Lossless replay waits for "ready" before publishing anything.
+  /// Until the first input `check` is polled in "ready" too: when it fails
+  /// again (a matched peer left) the state goes back to "waiting".
   /// Until ready (also while it waits for the calibration), and until its
   /// first input for a stall with the replay, a DDS-Security handshake stalled for
   /// ParticipantConfig::handshake_stall_s ends the process with
-  /// kExitHandshakeStalled (a message on stderr names the peers).
+  /// kExitHandshakeStalled (a message on stderr names the peers) after an
+  /// ordinary shutdown (requestShutdown(): the participant is deleted, so its
+  /// peers unmatch its endpoints at once).
   void setReadyCheck(std::function<bool()> check);
   void stop();
 
