@@ -16,3 +16,9 @@ foreach(_b ${_benches})
     LMSCKF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LMSCKF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 endforeach()
+# The DDS-Security cost model (docs/dds.md, "Cost of security"): OpenSSL, as Fast DDS' crypto plugin.
+if(TARGET bench_dds_crypto)
+  find_package(OpenSSL REQUIRED)
+  target_link_libraries(bench_dds_crypto PRIVATE OpenSSL::Crypto)
+  target_compile_options(bench_dds_crypto PRIVATE -Wno-deprecated-declarations)  # EVP_PKEY_new_mac_key, as Fast DDS
+endif()
