@@ -14,6 +14,7 @@
 #include "dds/participant.h"
 #include "dds/peer_monitor.h"
 #include "dds/qos.h"
+#include "shm_only.h"
 
 namespace lmsckf::dds {
 namespace {
@@ -21,11 +22,7 @@ namespace {
 using namespace std::chrono_literals;
 
 ParticipantConfig shmOnly(const std::string& name) {
-  ParticipantConfig pc;
-  pc.domain_id = 1 + static_cast<int>((getpid() + 17) % 232);
-  pc.transport = TransportMode::kShmOnly;
-  pc.name = name;
-  return pc;
+  return shmOnlyConfig(name, 17);
 }
 
 /// What the traced participant `watcher` printed while `peer` published

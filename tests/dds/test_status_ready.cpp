@@ -20,6 +20,7 @@
 #include "dds/participant.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
+#include "shm_only.h"
 
 namespace lmsckf::dds {
 namespace {
@@ -27,11 +28,7 @@ namespace {
 using namespace std::chrono_literals;
 
 ParticipantConfig shmOnly(const std::string& name) {
-  ParticipantConfig pc;
-  pc.domain_id = 1 + static_cast<int>((getpid() + 61) % 232);
-  pc.transport = TransportMode::kShmOnly;
-  pc.name = name;
-  return pc;
+  return shmOnlyConfig(name, 61);
 }
 
 /// The states one component announced on /lmsckf/status, in order.
