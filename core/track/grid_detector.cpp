@@ -75,8 +75,10 @@ std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv
       kps.clear();
       cv::FAST(image(roi), kps, cfg.fast_threshold, true);
       inspected += int(kps.size());
-      std::sort(kps.begin(), kps.end(),
-                [](const cv::KeyPoint& a, const cv::KeyPoint& b2) { return a.response > b2.response; });
+      // Stable: equal responses (FAST scores are integers) keep FAST's raster order, so the order
+      // does not depend on the sort algorithm nor on which other corners the list holds.
+      std::stable_sort(kps.begin(), kps.end(),
+                       [](const cv::KeyPoint& a, const cv::KeyPoint& b2) { return a.response > b2.response; });
       for (const cv::KeyPoint& k : kps) {
         if (count[size_t(cell)] >= cfg.grid_max_per_cell || total >= cfg.max_features) break;
         const cv::Point2f p(k.pt.x + float(roi.x), k.pt.y + float(roi.y));
