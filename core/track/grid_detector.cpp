@@ -2,11 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/features2d.hpp>
 
 namespace lmsckf::track {
 
 namespace {
+
+/// FAST thresholds of the passes over a needy cell before the one at the
+/// configured threshold, as multiples of it, strongest first. A cost choice
+/// only (the corners taken are the same for any values): chosen by callgrind
+/// instruction counts on the demo clip (docs/tracker.md, Speed).
+constexpr int kFastPassFactors[] = {8, 4, 2};
 
 /// Buckets of side min_distance: a neighbour closer than min_distance lies in
 /// the 3x3 buckets around a point.
@@ -60,9 +67,24 @@ std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv
   std::vector<cv::Point2f> out;
   const int b = cfg.detect_border_px;
   std::vector<cv::KeyPoint> kps;
+  // The strongest corners first: FAST at a higher threshold finds exactly the
+  // corners whose score reaches it, with the same scores and the same
+  // non-maximum suppression among them (a weaker neighbour never suppresses a
+  // stronger corner), at a fraction of the cost; most of a textured cell's
+  // corners are weak. Only a cell that the strong corners cannot fill is
+  // searched again at the next lower threshold, for the corners below the
+  // last one. With the stable sort the corners are taken in the same order
+  // as by one pass at the configured threshold.
+  std::vector<int> thresholds;
+  for (const int f : kFastPassFactors) {
+    const int t = std::min(254, f * cfg.fast_threshold);
+    if (t > cfg.fast_threshold && (thresholds.empty() || t < thresholds.back())) thresholds.push_back(t);
+  }
+  thresholds.push_back(cfg.fast_threshold);
   for (int r = 0; r < grid.rows; ++r) {
     for (int c = 0; c < grid.cols; ++c) {
       const int cell = r * grid.cols + c;
+      const auto full = [&] { return count[size_t(cell)] >= cfg.grid_max_per_cell || total >= cfg.max_features; };
       if (count[size_t(cell)] >= cfg.grid_min_per_cell || total >= cfg.max_features) continue;
       // Cell rectangle clipped to the detection border; FAST needs a 3 px ring,
       // so the ROI handed to it is widened by 3 px where the image allows.
@@ -72,22 +94,32 @@ std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv
       const int y1 = std::min(image.rows - b, int(std::lround((r + 1) * grid.cell_h)));
       if (x1 - x0 < 1 || y1 - y0 < 1) continue;
       const cv::Rect roi(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6);
-      kps.clear();
-      cv::FAST(image(roi), kps, cfg.fast_threshold, true);
-      inspected += int(kps.size());
-      // Stable: equal responses (FAST scores are integers) keep FAST's raster order, so the order
-      // does not depend on the sort algorithm nor on which other corners the list holds.
-      std::stable_sort(kps.begin(), kps.end(),
-                       [](const cv::KeyPoint& a, const cv::KeyPoint& b2) { return a.response > b2.response; });
-      for (const cv::KeyPoint& k : kps) {
-        if (count[size_t(cell)] >= cfg.grid_max_per_cell || total >= cfg.max_features) break;
-        const cv::Point2f p(k.pt.x + float(roi.x), k.pt.y + float(roi.y));
-        if (p.x < x0 || p.x >= x1 || p.y < y0 || p.y >= y1) continue;  // belongs to a neighbour cell
-        if (!dist.isFree(p)) continue;
-        dist.add(p);
-        out.push_back(p);
-        ++count[size_t(cell)];
-        ++total;
+      // Takes the corners found at `threshold` whose score is below `below`
+      // (those above were taken or refused by the pass before).
+      const auto take = [&](int threshold, float below) {
+        kps.clear();
+        cv::FAST(image(roi), kps, threshold, true);
+        inspected += int(kps.size());
+        // Stable: equal responses (FAST scores are integers) keep FAST's raster order.
+        std::stable_sort(kps.begin(), kps.end(),
+                         [](const cv::KeyPoint& a, const cv::KeyPoint& b2) { return a.response > b2.response; });
+        for (const cv::KeyPoint& k : kps) {
+          if (full()) break;
+          if (!(k.response < below)) continue;
+          const cv::Point2f p(k.pt.x + float(roi.x), k.pt.y + float(roi.y));
+          if (p.x < x0 || p.x >= x1 || p.y < y0 || p.y >= y1) continue;  // belongs to a neighbour cell
+          if (!dist.isFree(p)) continue;
+          dist.add(p);
+          out.push_back(p);
+          ++count[size_t(cell)];
+          ++total;
+        }
+      };
+      // A corner found at threshold t scores at least t (cv::FAST's score).
+      float below = std::numeric_limits<float>::infinity();
+      for (size_t k = 0; k < thresholds.size() && !full(); ++k) {
+        take(thresholds[k], below);
+        below = float(thresholds[k]);
       }
     }
   }

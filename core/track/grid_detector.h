@@ -27,8 +27,11 @@ struct GridLayout {
   int cells() const { return rows * cols; }
 };
 
-/// Returns the new corners (strongest first within each cell). `candidates`
-/// (optional) receives the number of FAST corners inspected in needy cells.
+/// Returns the new corners (strongest first within each cell; equal FAST
+/// scores in raster order). `candidates` (optional) receives the number of
+/// FAST corners inspected in needy cells, summed over the passes (a cell is
+/// searched at decreasing thresholds until it is full; the corners taken are
+/// those of a single search at config.fast_threshold).
 /// `blocked` are positions where recent candidates failed (no stereo match):
 /// they keep min_distance_px like live tracks, so the same corner is not
 /// detected and rejected again every frame.
