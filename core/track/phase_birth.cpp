@@ -84,11 +84,21 @@ void BirthPhase::detect(FrameContext& ctx) {
             continue;
           }
         }
-        if (config_.birth_align) patch->has_align = makeAlignTemplate(ctx.image0, p, r, patch->align);
         if (keep_birth_patch) t.birth_patch = std::move(patch);
       }
     }
     tracks.push_back(t);
+  }
+}
+
+void BirthPhase::alignTemplates(FrameContext& ctx) const {
+  if (!config_.birth_align) return;
+  const int r = config_.patch_window_px / 2;
+  for (Track& t : ctx.tracks) {
+    if (t.id != 0 || !t.birth_patch) continue;
+    auto patch = std::make_shared<BirthPatch>(*t.birth_patch);
+    patch->has_align = makeAlignTemplate(ctx.image0, t.uv0, r, patch->align);
+    t.birth_patch = std::move(patch);
   }
 }
 

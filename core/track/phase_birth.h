@@ -7,6 +7,9 @@
 //    (id 0) with its birth patch (FAST threshold fixed or relative to the
 //    measured noise, fast_noise_factor), unless the patch is mostly noise
 //    (new_min_signal_share);
+//  - alignTemplates(): the birth alignment templates of the candidates that
+//    survived the stereo phase (built only for those: most dark-frame
+//    candidates find no stereo match);
 //  - block(): spots of candidates that found no stereo match are not
 //    searched again for detect_block_frames frames.
 #include <cstdint>
@@ -30,6 +33,9 @@ class BirthPhase {
   /// Appends new candidates (id 0, age 1) found in ctx.image0 (reads
   /// noise_var0, noise_sigma0, frame_index; stats.detected, rejected_noisy_new).
   void detect(FrameContext& ctx);
+  /// Gives the candidates left in ctx.tracks (id 0, after the stereo phase) their
+  /// birth alignment template (when birth_align).
+  void alignTemplates(FrameContext& ctx) const;
   /// Remembers ctx.unmatched_new as blocked spots (when detect_block_frames > 0).
   void block(const FrameContext& ctx);
   /// Forgets the blocked spots.

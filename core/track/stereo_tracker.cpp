@@ -124,6 +124,7 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
   stats.time_detect_ms = msSince(t_phase);
   // 3. Stereo matching; the candidates that survive it become tracks.
   stereo_.run(ctx, rng_);
+  birth_.alignTemplates(ctx);
   birth_.block(ctx);
   stats.time_stereo_ms = msSince(t_phase);
   for (Track& t : ctx.tracks)
