@@ -53,7 +53,7 @@ class DistanceGrid {
 
 std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv::Point2f>& existing,
                                       const TrackerConfig& cfg, int* candidates,
-                                      const std::vector<cv::Point2f>& blocked) {
+                                      const std::vector<cv::Point2f>& blocked, int retry_threshold) {
   const GridLayout grid(image.cols, image.rows, cfg.grid_rows, cfg.grid_cols);
   std::vector<int> count(size_t(grid.cells()), 0);
   DistanceGrid dist(image.cols, image.rows, cfg.min_distance_px);
@@ -121,6 +121,9 @@ std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv
         take(thresholds[k], below);
         below = float(thresholds[k]);
       }
+      if (retry_threshold > 0 && retry_threshold < cfg.fast_threshold && count[size_t(cell)] < cfg.grid_min_per_cell &&
+          total < cfg.max_features)
+        take(retry_threshold, below);
     }
   }
   if (candidates) *candidates = inspected;

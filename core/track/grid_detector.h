@@ -35,8 +35,10 @@ struct GridLayout {
 /// `blocked` are positions where recent candidates failed (no stereo match):
 /// they keep min_distance_px like live tracks, so the same corner is not
 /// detected and rejected again every frame.
+/// `retry_threshold` (0 = none; below config.fast_threshold): a cell still holding fewer than
+/// grid_min_per_cell corners after that is searched once more at it (TrackerConfig::fast_retry_noise_factor).
 std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv::Point2f>& existing,
                                       const TrackerConfig& config, int* candidates = nullptr,
-                                      const std::vector<cv::Point2f>& blocked = {});
+                                      const std::vector<cv::Point2f>& blocked = {}, int retry_threshold = 0);
 
 }  // namespace lmsckf::track

@@ -17,6 +17,14 @@ int BirthPhase::fastThreshold(double noise_sigma0) const {
   return std::clamp(t, config_.fast_threshold_min, config_.fast_threshold);
 }
 
+int BirthPhase::retryThreshold(double noise_sigma0) const {
+  if (!(config_.fast_retry_noise_factor > 0.0) || !(noise_sigma0 > 0.0)) return 0;
+  const int hi = detect_config_.fast_threshold - 1;
+  if (hi < config_.fast_threshold_min) return 0;
+  const int t = int(std::lround(config_.fast_retry_noise_factor * noise_sigma0));
+  return std::clamp(t, config_.fast_threshold_min, hi);
+}
+
 void BirthPhase::prune(FrameContext& ctx) const {
   std::vector<Track>& tracks = ctx.tracks;
   if (config_.max_track_age > 0) {
@@ -59,7 +67,8 @@ void BirthPhase::detect(FrameContext& ctx) {
                  blocked_.end());
   for (const auto& b : blocked_) blocked.push_back(b.first);
   detect_config_.fast_threshold = fastThreshold(ctx.noise_sigma0);
-  const std::vector<cv::Point2f> pts = detectInGrid(ctx.image0, existing, detect_config_, nullptr, blocked);
+  const std::vector<cv::Point2f> pts =
+      detectInGrid(ctx.image0, existing, detect_config_, nullptr, blocked, retryThreshold(ctx.noise_sigma0));
   ctx.stats.detected = int(pts.size());
   const int r = config_.patch_window_px / 2, side = 2 * r + 1;
   const double noise_var0 = ctx.noise_var0;

@@ -43,6 +43,8 @@ class BirthPhase {
   /// The FAST threshold for a cam0 noise sigma (grey levels):
   /// fast_threshold, or the noise-relative one when fast_noise_factor > 0.
   int fastThreshold(double noise_sigma0) const;
+  /// The per-cell retry threshold (TrackerConfig::fast_retry_noise_factor); 0 = no retry. After fastThreshold.
+  int retryThreshold(double noise_sigma0) const;
 
  private:
   CameraModel model0_;

@@ -95,7 +95,7 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
 
   // 0. Image statistics and pyramids.
   if (config_.klt_gain_compensation) ctx.mean_grey0 = meanGrey(images.cam0);
-  if (config_.zncc_noise_aware || config_.fast_noise_factor > 0.0) {
+  if (config_.zncc_noise_aware || config_.fast_noise_factor > 0.0 || config_.fast_retry_noise_factor > 0.0) {
     stats.noise_sigma_cam0 = noiseSigmaGrey(images.cam0);
     ctx.noise_sigma0 = stats.noise_sigma_cam0;
   }

@@ -35,6 +35,7 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("fast_threshold", c.fast_threshold, 1, 254);
   n.readInRange("fast_noise_factor", c.fast_noise_factor, 0.0, 100.0);
   n.readInRange("fast_threshold_min", c.fast_threshold_min, 1, 254);
+  n.readInRange("fast_retry_noise_factor", c.fast_retry_noise_factor, 0.0, 100.0);
   n.readInRange("min_distance_px", c.min_distance_px, 0.0, 500.0);
   n.readInRange("detect_border_px", c.detect_border_px, 3, 200);
   n.readInRange("detect_block_frames", c.detect_block_frames, 0, 1000);

@@ -58,7 +58,12 @@ struct TrackerConfig {
   /// sigma ~1.2) then still finds its low-contrast corners; 0 = off (always
   /// fast_threshold).
   double fast_noise_factor = 0.0;
-  int fast_threshold_min = 4;     ///< floor of the noise-relative threshold (grey levels)
+  int fast_threshold_min = 4;  ///< floor of the noise-relative threshold (grey levels)
+  /// A cell still short of grid_min_per_cell corners after the search at the FAST threshold is searched once
+  /// more at round(fast_retry_noise_factor x the measured cam0 noise sigma), clamped to [fast_threshold_min,
+  /// FAST threshold - 1]: smooth, low-contrast surfaces in dim light have corners only below the threshold, and
+  /// the noise sets how low a corner can still be real. 0 = off.
+  double fast_retry_noise_factor = 0.0;
   double min_distance_px = 12.0;  ///< new corners keep this distance to any live track
   int detect_border_px = 10;      ///< no detection this close to the image border
   /// Candidates that found no stereo match block their spot for this many

@@ -10,6 +10,7 @@ max_features: 200
 fast_threshold: 10          # grey levels; the most the noise-relative threshold may be
 fast_noise_factor: 0.0      # >0: FAST threshold = this x the measured cam0 noise sigma, clamped to [fast_threshold_min, fast_threshold]; 4 measured in docs/tracker.md
 fast_threshold_min: 4
+fast_retry_noise_factor: 0.0 # >0: a cell short of corners at the FAST threshold is searched again at this x the cam0 noise sigma (>= fast_threshold_min); 3 chosen on the TUNING smooth sweep, not yet the default (docs/tracker.md)
 min_distance_px: 12.0
 detect_border_px: 10
 detect_block_frames: 5      # candidates without a stereo match block their spot this many frames

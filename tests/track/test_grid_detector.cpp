@@ -1,6 +1,7 @@
 // Grid detection (grid_detector.h): the corners taken per cell are the
 // strongest FAST corners at the configured threshold, strongest first and ties
-// in raster order, whatever passes at higher thresholds the detector makes.
+// in raster order, whatever passes at higher thresholds the detector makes;
+// a cell still short of corners is searched again at the retry threshold.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -84,4 +85,42 @@ TEST(GridDetector, TakesTheCornersOfOneSearchAtTheConfiguredThreshold) {
   }
   TrackerConfig cfg;
   EXPECT_GT(detectInGrid(img, existing, cfg, nullptr, blocked).size(), 60u);  // the test is not vacuous
+}
+
+TEST(GridDetector, RetriesOnlyTheCellsThatStayShortAtALowerThreshold) {
+  // Left half: full contrast; right half: a low-contrast copy whose corners score below 10 but above 4.
+  cv::Mat img = lmsckf::test::proceduralTexture(752, 480, 5);
+  img.convertTo(img, CV_32F);
+  img.colRange(376, 752) = (img.colRange(376, 752) - 128.0f) * 0.06f + 128.0f;
+  img.convertTo(img, CV_8U);
+  TrackerConfig cfg;  // fast_threshold 10, grid 4 x 5, min 6 per cell
+  const GridLayout grid(img.cols, img.rows, cfg.grid_rows, cfg.grid_cols);
+  auto perCell = [&](const std::vector<cv::Point2f>& pts) {
+    std::vector<int> n(size_t(grid.cells()), 0);
+    for (const cv::Point2f& p : pts) ++n[size_t(grid.cellOf(p))];
+    return n;
+  };
+  const std::vector<cv::Point2f> once = detectInGrid(img, {}, cfg);
+  const std::vector<cv::Point2f> retried = detectInGrid(img, {}, cfg, nullptr, {}, 4);
+  const std::vector<int> a = perCell(once), b = perCell(retried);
+  int right_once = 0, right_retried = 0;
+  for (int cell = 0; cell < grid.cells(); ++cell) {
+    const int col = cell % grid.cols;
+    if (col <= 1) {  // cells wholly in the full-contrast half: full at 10, never retried
+      EXPECT_GE(a[size_t(cell)], cfg.grid_min_per_cell) << "cell " << cell;
+      EXPECT_EQ(a[size_t(cell)], b[size_t(cell)]) << "cell " << cell;
+    } else if (col >= 3) {  // wholly low-contrast
+      right_once += a[size_t(cell)];
+      right_retried += b[size_t(cell)];
+      EXPECT_GE(b[size_t(cell)], a[size_t(cell)]) << "cell " << cell;
+    }
+  }
+  std::printf("low-contrast cells: %d corners at threshold 10, %d with the retry at 4\n", right_once, right_retried);
+  EXPECT_LT(right_once, 2 * 8);                         // at 10 the low-contrast cells are (nearly) empty
+  EXPECT_GE(right_retried, cfg.grid_min_per_cell * 8);  // the retry fills them
+  // The first corners are those of the single search: the retry only appends.
+  for (size_t i = 0, j = 0; i < once.size(); ++i) {
+    while (j < retried.size() && !(retried[j] == once[i])) ++j;
+    EXPECT_LT(j, retried.size()) << "corner " << i << " of the plain search is missing after the retry";
+  }
 }
