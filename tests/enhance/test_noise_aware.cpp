@@ -39,6 +39,16 @@ StereoImages darkPair(const DarkeningModel& m, unsigned seed) {
   return p;
 }
 
+/// Dark and flat, noise only (a lens cap): no signal to enhance.
+StereoImages lensCapPair() {
+  StereoImages cap;
+  cap.cam0 = cv::Mat(480, 752, CV_8UC1);
+  cap.cam1 = cv::Mat(480, 752, CV_8UC1);
+  cv::randn(cap.cam0, 8, 2.5);
+  cv::randn(cap.cam1, 8, 2.5);
+  return cap;
+}
+
 EnhanceConfig withMode(Mode mode) {
   EnhanceConfig c;
   c.mode = mode;
@@ -265,11 +275,7 @@ TEST(NoiseAware, DecidesPerPair) {
   EXPECT_EQ(e.lastStats().noise_sigma_out, e.lastStats().noise_sigma_in);
 
   // Dark and flat, noise only (a lens cap): nothing to enhance.
-  StereoImages cap;
-  cap.cam0 = cv::Mat(480, 752, CV_8UC1);
-  cap.cam1 = cv::Mat(480, 752, CV_8UC1);
-  cv::randn(cap.cam0, 8, 2.5);
-  cv::randn(cap.cam1, 8, 2.5);
+  const StereoImages cap = lensCapPair();
   out = e.process(cap);
   EXPECT_EQ(e.lastStats().decision, Decision::kNoSignal);
   EXPECT_LT(e.lastStats().snr, 0.5);
@@ -339,11 +345,7 @@ TEST(NoiseAware, CrossFadesBetweenRawAndEnhancedOverTransitionFrames) {
   fade.process(dark);
   fade.process(dark);
   ASSERT_DOUBLE_EQ(fade.lastStats().blend, 0.5);
-  StereoImages cap;
-  cap.cam0 = cv::Mat(480, 752, CV_8UC1);
-  cap.cam1 = cv::Mat(480, 752, CV_8UC1);
-  cv::randn(cap.cam0, 8, 2.5);
-  cv::randn(cap.cam1, 8, 2.5);
+  const StereoImages cap = lensCapPair();
   out = fade.process(cap);
   EXPECT_EQ(fade.lastStats().decision, Decision::kNoSignal);
   EXPECT_EQ(fade.lastStats().blend, 0.0);
