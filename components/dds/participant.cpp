@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <memory>
 #include <stdexcept>
 
@@ -101,6 +102,8 @@ Participant::Participant(const ParticipantConfig& config) : config_(config) {
   // Discovery callbacks ignore the status mask; none() keeps every entity
   // status with the entity's own listener.
   monitor_ = std::make_unique<PeerMonitor>(config.name, PeerMonitor::traceRequestedByEnvironment());
+  // The trace includes Fast DDS' own warnings (a shared-memory segment that overflows, a port found dead).
+  if (PeerMonitor::traceRequestedByEnvironment()) fdds::Log::SetVerbosity(fdds::Log::Warning);
   fdds::DomainParticipantListener* listener = monitor_.get();
   const bool xml = !config.profile_file.empty() || std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") != nullptr;
   if (xml) {

@@ -33,6 +33,7 @@ int run(int argc, char** argv) {
       opt.params_file.empty() ? lmsckf::ConfigNode() : lmsckf::ConfigNode::loadFile(opt.params_file);
   lmsckf::enhance::StereoEnhancer enhancer(lmsckf::enhance::EnhanceConfig::fromYaml(root.child("enhance")));
 
+  opt.dds.shm_segment_bytes = ldds::kImageShmSegmentBytes;  // it publishes images
   ldds::Participant participant(opt.dds);
   ldds::StatusReporter status(participant, opt);
   ldds::Writer<Image> out0(participant, opt.topic(ldds::topic::kCam0Enhanced), opt.sensorQos(4));

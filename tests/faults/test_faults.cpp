@@ -117,10 +117,11 @@ class Faults : public ::testing::Test {
     ASSERT_FALSE(clip_.empty()) << "lmsckf_synth failed";
     gt_ = lmsckf::eval::loadTrajectory(clip_);
     const auto info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("lmsckf_faults_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    fs::create_directories(dir_);
     // Per test (tests of one binary run one after the other, parallel ctest runs have other pids).
     static int test_index = 0;
+    dir_ = fs::temp_directory_path() / ("lmsckf_faults_" + std::string(info->name()) + "_" + std::to_string(getpid()) +
+                                        "_" + std::to_string(test_index));
+    fs::create_directories(dir_);
     domain_ = 1 + (getpid() * 7 + 31 * test_index++) % 232;
     ldds::ParticipantConfig pc;
     pc.domain_id = domain_;

@@ -84,6 +84,7 @@ int run(int argc, char** argv) {
   // The replay ends the graph and is not restarted: of a stalled handshake
   // with it, the other side (waiting for its data) gives up and restarts.
   opt.dds.handshake_stall_s = 0.0;
+  opt.dds.shm_segment_bytes = ldds::kImageShmSegmentBytes;  // it publishes images
   const std::string dataset_dir = ldds::takeOption(opt.extra, "--dataset", "");
   const std::string calib_dir = ldds::takeOption(opt.extra, "--calib", "");
   const std::string rate = ldds::takeOption(opt.extra, "--rate", "realtime");
