@@ -14,10 +14,9 @@ tools/build.sh
 # pair of participants unauthenticated for good; components now restart out of it (docs/dds.md, "Handshake
 # stalls"), which the test passed 8 of 8 times after the change (30 % failures before); it goes back in once it
 # has more runs. By hand: `ctest -R GraphTwoHosts.SecureGraph`.
-# Also out of CI for now: the fault suite (label faults, `ctest -L faults`, 16 rows, ~5 min): it has not yet
-# passed 8 runs in a row; one cause of a restarted process receiving nothing over shared memory is fixed, but
-# kill rows still fail in some runs (docs/reliability.md, "What does not hold yet" and "CI").
-(cd build && ctest -j2 --output-on-failure --timeout 600 -LE faults -E 'GraphTwoHosts\.SecureGraph')
+# The fault suite (label faults, 16 rows, ~5 min, serialized with the graph tests by their resource lock) is in:
+# it passed 8 runs in a row after the image publishers' shared-memory fix (docs/reliability.md, "CI").
+(cd build && ctest -j2 --output-on-failure --timeout 600 -E 'GraphTwoHosts\.SecureGraph')
 if [ "${LMSCKF_SANITIZE_STAGE:-0}" != 1 ]; then
   exit 0
 fi
