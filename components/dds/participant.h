@@ -31,8 +31,8 @@ std::string toString(TransportMode m);
 
 /// Shared-memory segment of a participant that publishes images (replay, enhancer). A reader
 /// killed with kill -9 keeps the buffers its writers pushed to its port referenced: nobody pops
-/// them, and Fast DDS 2.9 frees such a buffer only when the segment is full. In an 8 MiB segment
-/// (22 images of 752x480) that happens 0.5 s after the kill; from then on, allocations for images
+/// them, and Fast DDS 2.9 frees such a buffer only when the segment is full. An 8 MiB segment
+/// (22 images of 752x480) fills within seconds of the kill; from then on, allocations for images
 /// can fail for good (free bytes enough, no block large enough) and the restarted reader gets no
 /// more frames (measured: docs/reliability.md, "Frames stop after a kill: the writer's segment").
 inline constexpr uint32_t kImageShmSegmentBytes = 64u << 20;
