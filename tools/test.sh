@@ -15,7 +15,8 @@ tools/build.sh
 # stalls"), which the test passed 8 of 8 times after the change (30 % failures before); it goes back in once it
 # has more runs. By hand: `ctest -R GraphTwoHosts.SecureGraph`.
 # The fault suite (label faults, 16 rows, ~5 min, serialized with the graph tests by their resource lock) is in:
-# it passed 8 runs in a row after the image publishers' shared-memory fix (docs/reliability.md, "CI").
+# it passed 11 runs in a row after the image publishers' shared-memory fix, then the backend-restart row failed
+# once (a reader matching the restarted backend late; docs/reliability.md, "CI").
 (cd build && ctest -j2 --output-on-failure --timeout 600 -E 'GraphTwoHosts\.SecureGraph')
 if [ "${LMSCKF_SANITIZE_STAGE:-0}" != 1 ]; then
   exit 0
