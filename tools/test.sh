@@ -10,10 +10,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build.sh
-# Out of CI for now: the fault suite (label faults, `ctest -L faults`, 16 rows, ~5 min): it has not yet
-# passed 8 runs in a row; one cause of a restarted process receiving nothing over shared memory is fixed, but
-# kill rows still fail in some runs (docs/reliability.md, "What does not hold yet" and "CI").
-(cd build && ctest -j2 --output-on-failure --timeout 600 -LE faults)
+# Everything runs, the secure two-host graph (19 of 19 after the ordered stall exit, docs/dds.md) and the fault
+# suite (label faults, 16 rows, ~5 min, serialized with the graph tests by their resource lock) included, except
+# one fault row: the backend-restart row failed once in 13 suite runs on a reader that matched the restarted
+# backend late (8 of its 10 flagged poses; cause not found, docs/reliability.md "CI"). It stays out of CI until
+# that is found; by hand: `ctest -R Faults.KillBackend`.
+(cd build && ctest -j2 --output-on-failure --timeout 600 -E 'Faults\.KillBackend')
 if [ "${LMSCKF_SANITIZE_STAGE:-0}" != 1 ]; then
   exit 0
 fi
