@@ -125,8 +125,9 @@ struct EnhanceConfig {
   /// Keys: mode, homomorphic{r_h,r_l,c,d0,stretch_low_pct,stretch_high_pct,median_target,fast_downsample},
   /// clahe{clip_limit,tiles_x,tiles_y}, auto{dark_enter_mean,dark_leave_mean,sample_step},
   /// noise_aware{noise_step, denoise{target_log_noise,min_sigma_px,max_sigma_px},
-  /// destripe{window_px,clip_noise_factor}, clip{output_noise_target,min_clip}, decision{min_snr,max_output_noise,transition_frames}}.
-  /// Defaults for absent keys; throws ConfigError naming the key for a bad or unknown one.
+  /// destripe{window_px,clip_noise_factor}, clip{output_noise_target,min_clip},
+  /// decision{min_snr,max_output_noise,transition_frames}}. Defaults for absent keys; throws ConfigError naming the key
+  /// for a bad or unknown one.
   static EnhanceConfig fromYaml(const ConfigNode& node);
   /// Cross-field checks (throws ConfigError naming the key).
   void validate(const std::string& source = "<EnhanceConfig>") const;
