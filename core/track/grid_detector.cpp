@@ -122,7 +122,7 @@ std::vector<cv::Point2f> detectInGrid(const cv::Mat& image, const std::vector<cv
         below = float(thresholds[k]);
       }
       if (retry_threshold > 0 && retry_threshold < cfg.fast_threshold && count[size_t(cell)] < cfg.grid_min_per_cell &&
-          total < cfg.max_features)
+          !full())
         take(retry_threshold, below);
     }
   }

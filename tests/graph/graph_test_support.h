@@ -127,6 +127,41 @@ inline std::string runReference(const std::string& clip, const std::string& tum,
   return rc == 0 ? "" : "lmsckf_run failed (" + std::to_string(rc) + "):\n" + slurp(log);
 }
 
+/// The four components of the one-host graph over shared memory on `domain`, parameters `params`, calibration
+/// from the replay (on the graph), logs `<dir>/<component>.log`. A pid <= 0 in the result: not started.
+inline std::vector<Child> spawnGraphComponents(const std::string& domain, const std::string& params,
+                                               const fs::path& dir) {
+  std::vector<Child> out;
+  for (const char* c : {"stereo_enhancer", "gyro_bias_corrector", "feature_tracker", "msckf_backend"}) {
+    std::vector<std::string> args = {"--domain", domain, "--transport", "shm", "--params", params, "--name", c};
+    // Releases the last frame (no IMU after it) well before the replay's 5 s ack timeout;
+    // mid-stream, lossless pacing never relies on it (the next IMU sample is already published).
+    if (std::string(c) == "feature_tracker" || std::string(c) == "msckf_backend")
+      args.insert(args.end(), {"--max-wait-ms", "1000"});
+    out.push_back(spawn(std::string("lmsckf_") + c, args, (dir / (std::string(c) + ".log")).string()));
+  }
+  return out;
+}
+
+/// An odometry listener writing `count` poses to `tum`, and a lossless replay of `clip` that waits for it and
+/// the four components (logs `<dir>/listener.log`, `<dir>/replay.log`).
+struct LosslessRun {
+  Child listener, replay;
+};
+inline LosslessRun spawnLosslessRun(const std::string& domain, const std::string& clip, const std::string& tum,
+                                    size_t count, const fs::path& dir) {
+  LosslessRun r;
+  r.listener =
+      spawn("lmsckf_odom_listener",
+            {"--domain", domain, "--transport", "shm", "--tum", tum, "--count", std::to_string(count), "--quiet"},
+            (dir / "listener.log").string());
+  r.replay = spawn("lmsckf_replay",
+                   {"--domain", domain, "--transport", "shm", "--dataset", clip, "--rate", "lossless", "--wait-for",
+                    "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener", "--no-progress"},
+                   (dir / "replay.log").string());
+  return r;
+}
+
 /// Position comparison of two trajectories keyed by stamp.
 struct TrajectoryDiff {
   size_t compared = 0;

@@ -56,17 +56,8 @@ class Graph : public ::testing::Test {
     return {"--domain", domain_, "--transport", "shm", "--params", params_, "--name", name};
   }
   void startComponents() {
-    for (const char* c : {"stereo_enhancer", "gyro_bias_corrector", "feature_tracker", "msckf_backend"}) {
-      std::vector<std::string> args = common(c);  // calibration: from the replay, on the graph
-      // Releases the last frame (no IMU after it) well before the replay's 5 s ack timeout;
-      // mid-stream, lossless pacing never relies on it (the next IMU sample is already published).
-      if (std::string(c) == "feature_tracker" || std::string(c) == "msckf_backend") {
-        args.push_back("--max-wait-ms");
-        args.push_back("1000");
-      }
-      children_.push_back(spawn(std::string("lmsckf_") + c, args, (dir_ / (std::string(c) + ".log")).string()));
-      ASSERT_GT(children_.back().pid, 0);
-    }
+    children_ = spawnGraphComponents(domain_, params_, dir_);
+    for (const Child& c : children_) ASSERT_GT(c.pid, 0) << c.name;
   }
   fs::path dir_;
   std::string domain_, clip_, params_;
@@ -108,15 +99,8 @@ TEST_F(Graph, LosslessReplayWithBadInputsReproducesLmsckfRunAndLateListenerGetsO
 
   startComponents();
   const std::string got = (dir_ / "graph.tum").string();
-  const Child listener = spawn(
-      "lmsckf_odom_listener",
-      {"--domain", domain_, "--transport", "shm", "--tum", got, "--count", std::to_string(expected.size()), "--quiet"},
-      (dir_ / "listener.log").string());
-  const Child replay =
-      spawn("lmsckf_replay",
-            {"--domain", domain_, "--transport", "shm", "--dataset", clip_, "--rate", "lossless", "--wait-for",
-             "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener", "--no-progress"},
-            (dir_ / "replay.log").string());
+  const LosslessRun run = spawnLosslessRun(domain_, clip_, got, expected.size(), dir_);
+  const Child &listener = run.listener, &replay = run.replay;
   EXPECT_EQ(waitChild(replay, std::chrono::seconds(150)), 0) << slurp((dir_ / "replay.log").string());
   EXPECT_EQ(waitChild(listener, std::chrono::seconds(20)), 0) << slurp((dir_ / "listener.log").string());
   const std::string replay_log = slurp((dir_ / "replay.log").string());

@@ -83,24 +83,11 @@ TEST(GraphTimeOffset, EstimatedOnTheGraphAsByLmsckfRunAndOnTheBackendStatus) {
   ldds::Participant participant(pc);
   StatusWatcher statuses(participant);
 
-  std::vector<Child> children;
-  for (const char* c : {"stereo_enhancer", "gyro_bias_corrector", "feature_tracker", "msckf_backend"}) {
-    std::vector<std::string> args = {"--domain", domain, "--transport", "shm", "--params", params, "--name", c};
-    if (std::string(c) == "feature_tracker" || std::string(c) == "msckf_backend")
-      args.insert(args.end(), {"--max-wait-ms", "1000"});  // the last frame has no IMU after it (test_graph.cpp)
-    children.push_back(spawn(std::string("lmsckf_") + c, args, (dir / (std::string(c) + ".log")).string()));
-    ASSERT_GT(children.back().pid, 0);
-  }
+  const std::vector<Child> children = spawnGraphComponents(domain, params, dir);
+  for (const Child& c : children) ASSERT_GT(c.pid, 0) << c.name;
   const std::string got = (dir / "graph.tum").string();
-  Child listener = spawn(
-      "lmsckf_odom_listener",
-      {"--domain", domain, "--transport", "shm", "--tum", got, "--count", std::to_string(expected.size()), "--quiet"},
-      (dir / "listener.log").string());
-  Child replay =
-      spawn("lmsckf_replay",
-            {"--domain", domain, "--transport", "shm", "--dataset", clip, "--rate", "lossless", "--wait-for",
-             "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener", "--no-progress"},
-            (dir / "replay.log").string());
+  LosslessRun run = spawnLosslessRun(domain, clip, got, expected.size(), dir);
+  Child &listener = run.listener, &replay = run.replay;
   EXPECT_EQ(reap(replay, std::chrono::seconds(150)), 0) << slurp((dir / "replay.log").string());
   EXPECT_EQ(reap(listener, std::chrono::seconds(20)), 0) << slurp((dir / "listener.log").string());
 
