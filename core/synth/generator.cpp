@@ -14,6 +14,7 @@
 #include "common/error.h"
 #include "dataset/ground_truth.h"
 #include "synth/builtin_trajectories.h"
+#include "synth/hold_still.h"
 #include "synth/random.h"
 
 namespace lmsckf::synth {
@@ -47,18 +48,25 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
 
   std::string source;
   std::vector<GroundTruthSample> samples = loadTrajectory(cfg_, source);
+  // Held still first: the motion is resampled with a rest of kHoldPreS before the window, which then
+  // starts kHoldPreS after the new samples' first one (the spline's ends need that margin).
+  constexpr double kHoldPreS = 1.0;
+  const bool held = cfg_.hold.hold_s > 0.0;
+  if (held)
+    samples =
+        holdStillSamples(samples, cfg_.start_s, cfg_.duration_s + 1.0, kHoldPreS, cfg_.hold, cfg_.knot_dt_s, source);
+  const double start_s = held ? kHoldPreS : cfg_.start_s;
   const int64_t first_ns = samples.front().t_ns, last_ns = samples.back().t_ns;
   const double span_s = static_cast<double>(last_ns - first_ns) * 1e-9;
   const double margin_s = 2.0 * cfg_.knot_dt_s;  // the spline's last interval is poorly constrained
   double duration = cfg_.duration_s;
-  if (duration <= 0.0) duration = span_s - cfg_.start_s - margin_s;
+  if (duration <= 0.0) duration = span_s - start_s - margin_s;
   char window[160];
-  std::snprintf(window, sizeof(window), "time window [%.3f, %.3f] s is outside the trajectory [0, %.3f] s",
-                cfg_.start_s, cfg_.start_s + duration, span_s - margin_s);
-  if (cfg_.start_s < 0.0 || duration < 0.1 || cfg_.start_s + duration > span_s - margin_s)
-    throw InputError(source, window);
+  std::snprintf(window, sizeof(window), "time window [%.3f, %.3f] s is outside the trajectory [0, %.3f] s", start_s,
+                start_s + duration, span_s - margin_s);
+  if (start_s < 0.0 || duration < 0.1 || start_s + duration > span_s - margin_s) throw InputError(source, window);
 
-  const int64_t t0_ns = first_ns + static_cast<int64_t>(std::llround(cfg_.start_s * 200.0)) * kImuStepNs;
+  const int64_t t0_ns = first_ns + static_cast<int64_t>(std::llround(start_s * 200.0)) * kImuStepNs;
   const size_t n_imu = static_cast<size_t>(std::floor(duration * 200.0 + 1e-9)) + 1;
   time_offset_ns_ = static_cast<int64_t>(std::llround(cfg_.time_offset_ms * 1e6));
   for (size_t k = 0; k < n_imu; ++k) {
@@ -80,18 +88,20 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
   textures_ = TextureBank::load(cfg_.textures_dir.empty() ? defaultTexturesDir() : cfg_.textures_dir, cfg_.seed,
                                 cfg_.texture_smoothing_texels);
 
-  // The scene keeps its clearance from the body and from both cameras.
+  // The scene keeps its clearance from the body and from both cameras. A held clip's room is built around the
+  // motion after the join only, as the in-flight clip of the same motion sees it (the same room and objects);
+  // the rest and the ramp stay within a few decimetres of the join point.
   std::vector<Eigen::Vector3d> path;
-  for (double t = 0.0; t <= duration + 1e-9; t += 0.05) {
+  for (double t = held ? cfg_.hold.joinTime() : 0.0; t <= duration + 1e-9; t += 0.05) {
     const Eigen::Isometry3d T_W_B = traj_.evaluate(t).T_W_B();
     path.push_back(T_W_B.translation());
     path.push_back(T_W_B * calib_.cam0.T_B_C.translation());
     path.push_back(T_W_B * calib_.cam1.T_B_C.translation());
   }
   scene_ = Scene::build(path, cfg_.scene, static_cast<int>(textures_.size()), cfg_.seed);
-  light_ = cfg_.light.levels.empty()
-               ? LightProfile(LightPreset::forDifficulty(cfg_.difficulty), duration, cfg_.bright_lead_s, cfg_.seed)
-               : LightProfile(cfg_.light);
+  light_ = cfg_.light.levels.empty() ? LightProfile(LightPreset::forDifficulty(cfg_.difficulty), duration,
+                                                    cfg_.bright_lead_s + (held ? cfg_.hold.joinTime() : 0.0), cfg_.seed)
+                                     : LightProfile(cfg_.light);
   rays_[0] = CameraRays::build(calib_.cam0.model, cfg_.sensor.vignetting_power);
   rays_[1] = CameraRays::build(calib_.cam1.model, cfg_.sensor.vignetting_power);
 
@@ -100,9 +110,15 @@ SyntheticWorld::SyntheticWorld(const SynthConfig& cfg) : cfg_(cfg) {
   const Renderer r(scene_, textures_);
   double sum = 0.0;
   size_t count = 0;
-  const size_t probes = std::min<size_t>(5, frame_stamps_.size());
+  // A held clip meters its motion after the join, as the in-flight clip of the same motion does.
+  const size_t first_probe =
+      held ? std::min(frame_stamps_.size() - 1,
+                      static_cast<size_t>(std::llround(cfg_.hold.joinTime() * 200.0)) / kImuPerFrame)
+           : 0;
+  const size_t probed = frame_stamps_.size() - first_probe;
+  const size_t probes = std::min<size_t>(5, probed);
   for (size_t p = 0; p < probes; ++p) {
-    const size_t k = probes > 1 ? p * (frame_stamps_.size() - 1) / (probes - 1) : 0;
+    const size_t k = first_probe + (probes > 1 ? p * (probed - 1) / (probes - 1) : 0);
     meterAccumulate(r, k, sum, count);
   }
   const double mean = count > 0 ? sum / static_cast<double>(count) : 0.0;

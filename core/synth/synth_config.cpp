@@ -33,6 +33,8 @@ SynthConfig SynthConfig::fromYaml(const ConfigNode& n, const std::string& profil
   n.readInRange("start_s", c.start_s, 0.0, 1e6);
   n.readInRange("duration_s", c.duration_s, -1.0, 1e6);
   n.readInRange("knot_dt_s", c.knot_dt_s, 0.01, 1.0);
+  n.readInRange("hold_still_s", c.hold.hold_s, 0.0, 600.0);
+  n.readInRange("hold_ramp_s", c.hold.ramp_s, 0.1, 10.0);
   n.readInRange("time_offset_ms", c.time_offset_ms, -100.0, 100.0);
   n.readChoice("difficulty", c.difficulty, difficultyNames());
   const ConfigNode li = n.child("light");
@@ -126,6 +128,10 @@ void SynthConfig::validate() const {
   if (imu.acc_bias_min_mps2 > imu.acc_bias_max_mps2) throw ConfigError("imu.acc_bias_min_mps2 > max");
   if (sensor.max_exposure_ms < sensor.exposure_ms) throw ConfigError("sensor.max_exposure_ms < exposure_ms");
   if (threads < 1) throw ConfigError("threads must be >= 1");
+  if (hold.hold_s > 0.0 && !(duration_s > hold.joinTime()))
+    throw ConfigError("duration_s must exceed hold_still_s + hold_ramp_s (" + std::to_string(hold.joinTime()) +
+                      " s), got " + std::to_string(duration_s));
+  if (hold.hold_s > 0.0 && !(hold.ramp_s >= 0.1)) throw ConfigError("hold_ramp_s must be >= 0.1");
   if (!(std::abs(time_offset_ms) <= 100.0))
     throw ConfigError("time_offset_ms must be in [-100, 100], got " + std::to_string(time_offset_ms));
   if (std::find(difficultyNames().begin(), difficultyNames().end(), difficulty) == difficultyNames().end())

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "synth/hold_still.h"
 #include "synth/imu_synth.h"
 #include "synth/light_profile.h"
 #include "synth/renderer.h"
@@ -22,6 +23,11 @@ struct SynthConfig {
   double start_s = 0.0;          ///< window start, seconds after the trajectory's first pose
   double duration_s = 10.0;      ///< window length (<= 0: to the end of the file)
   double knot_dt_s = 0.1;        ///< spline knot spacing (smoothing of a real trajectory)
+  /// YAML `hold_still_s`, `hold_ramp_s`: the body first rests at the pose of `start_s`, then speeds up into the
+  /// trajectory (hold_still.h); `duration_s` includes the hold and the ramp. A light preset's episodes move
+  /// with the motion (their lead grows by hold + ramp), so the clip from `start_s + hold_ramp_s / 2` of
+  /// length `duration_s - hold_still_s - hold_ramp_s` sees the same light on the same motion.
+  HoldStill hold;
   /// Camera-IMU time offset t_d (ms): a frame exposed at IMU time t is stamped t - t_d, so that
   /// stamp + t_d = IMU time (the MSCKF's convention, `msckf.time_offset`). 0: stamps on IMU stamps, as EuRoC.
   double time_offset_ms = 0.0;

@@ -29,6 +29,8 @@ const char* kUsage =
     "                     auto-exposure with lag and gain steps, motion blur (default: legacy sensor)\n"
     "  --start S          window start, seconds after the first pose (default 0)\n"
     "  --duration S       window length in seconds (default 10; 0 = to the end of --traj)\n"
+    "  --hold-still S     rest S seconds at the pose of --start, then speed up into the trajectory over\n"
+    "                     --hold-ramp seconds (default 1); --duration includes both (docs/synth.md)\n"
     "  --seed N           random seed (default 1); same seed -> byte-identical output\n"
     "  --time-offset-ms X camera-IMU time offset t_d: images stamped X ms before their IMU capture time\n"
     "                     (stamp + t_d = IMU time; default 0 = stamps on IMU stamps)\n"
@@ -114,6 +116,10 @@ int main(int argc, char** argv) {
         cfg.start_s = parseDouble(k, v);
       else if (k == "--duration")
         cfg.duration_s = parseDouble(k, v);
+      else if (k == "--hold-still")
+        cfg.hold.hold_s = parseDouble(k, v);
+      else if (k == "--hold-ramp")
+        cfg.hold.ramp_s = parseDouble(k, v);
       else if (k == "--time-offset-ms")
         cfg.time_offset_ms = parseDouble(k, v);
       else if (k == "--seed")
