@@ -20,9 +20,13 @@ namespace lmsckf::dds {
 
 /// Position (m^2) and yaw (rad^2) variance of a pose that starts a new world frame.
 inline constexpr double kNewWorldFrameVariance = 1e6;
-/// Poses flagged per new world frame: the odometry topic's transient-local depth,
-/// so a listener joining during them still sees one.
+/// Poses flagged per new world frame (0.5 s at 20 Hz).
 inline constexpr int kNewWorldFramePoses = 10;
+/// Keep-last depth of /lmsckf/odometry (transient local; writer and this graph's readers): 5 s at 20 Hz.
+/// A reader subscribed before a backend restart matches the new process only when it discovers it, which
+/// can take a participant announcement period (Fast DDS: 3 s) if the first announcements are missed on a
+/// loaded host; the history must outlast that so such a reader still gets every flagged pose.
+inline constexpr int kOdometryHistoryDepth = 100;
 
 inline void markNewWorldFrame(OdometryEstimate& o) {
   for (int i : {0, 1, 2, 5}) o.pose_covariance(i, i) = kNewWorldFrameVariance;

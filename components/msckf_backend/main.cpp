@@ -77,7 +77,7 @@ int run(int argc, char** argv) {
   // Replaced by a new one (the normal initialization path) after a long IMU gap.
   auto estimator_ptr = std::make_unique<lmsckf::msckf::Estimator>(*calibration, msckf_config);
   ldds::Writer<nav_msgs::msg::Odometry> out_odom(participant, opt.topic(ldds::topic::kOdometry),
-                                                 ldds::StreamQos::estimate(10));
+                                                 ldds::StreamQos::estimate(ldds::kOdometryHistoryDepth));
   std::unique_ptr<ldds::Writer<nav_msgs::msg::Odometry>> out_odom_imu;
   if (imu_rate)
     out_odom_imu = std::make_unique<ldds::Writer<nav_msgs::msg::Odometry>>(

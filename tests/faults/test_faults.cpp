@@ -130,7 +130,7 @@ class Faults : public ::testing::Test {
         *participant_, ldds::rosTopic(ldds::topic::kStatus), ldds::StreamQos::estimate(1),
         [this](const lmsckf_msgs::msg::ComponentStatus& s, const ldds::fdds::SampleInfo&) { onStatus(s); });
     odom_reader_ = std::make_unique<ldds::Reader<nav_msgs::msg::Odometry>>(
-        *participant_, ldds::rosTopic(ldds::topic::kOdometry), ldds::StreamQos::estimate(10),
+        *participant_, ldds::rosTopic(ldds::topic::kOdometry), ldds::StreamQos::estimate(ldds::kOdometryHistoryDepth),
         [this](const nav_msgs::msg::Odometry& msg, const ldds::fdds::SampleInfo&) {
           Pose p;
           p.o = ldds::fromOdometryMsg(msg, "odometry");

@@ -121,7 +121,7 @@ int run(int argc, char** argv) {
   for (const auto& t : topics) {
     const std::string dds_topic = opt.topic(t);
     readers.push_back(std::make_unique<ldds::Reader<nav_msgs::msg::Odometry>>(
-        participant, dds_topic, ldds::StreamQos::estimate(10),
+        participant, dds_topic, ldds::StreamQos::estimate(ldds::kOdometryHistoryDepth),
         [&, dds_topic](const nav_msgs::msg::Odometry& msg, const ldds::fdds::SampleInfo&) {
           const int64_t rx_ns = ldds::wallNowNs();
           lmsckf::OdometryEstimate o;
@@ -156,7 +156,7 @@ int run(int argc, char** argv) {
   // "odom_listener" (launch_cfg graphs) publishes nothing before every
   // odometry reader here has matched its writer. Without that wait a listener
   // that matches late gets only the last poses the transient-local history
-  // holds (StreamQos::estimate depth 10) and loses the ones before.
+  // holds (kOdometryHistoryDepth, dds/world_frame.h) and loses the ones before.
   ldds::StatusReporter status(participant, opt);
   status.setReadyCheck([&] {
     for (const auto& r : readers)
