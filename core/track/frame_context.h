@@ -7,6 +7,7 @@
 //   BirthPhase    (phase_birth.h)      prunes tracks, appends candidates (id 0)
 //   StereoPhase   (phase_stereo.h)     reads prior; sets cam1 matches, drops
 //                                      unmatched candidates, writes unmatched_new
+//                                      and (zncc_noise_from_stereo) patch_noise_var
 //   LandmarkPhase (phase_landmarks.h)  reads prior; ends or demotes inconsistent tracks
 // Every phase adds its counts to `stats`. Nothing else passes between them.
 #include <Eigen/Core>
@@ -32,10 +33,11 @@ struct RotationPrior {
 struct PreviousFrame {
   bool valid = false;  ///< false before the first frame and after reset()
   int64_t t_ns = 0;
-  std::vector<cv::Mat> pyr0;  ///< cam0 pyramid with derivatives (KLT source)
-  double mean_grey0 = 0.0;    ///< sparse mean grey of cam0 (klt_gain_compensation)
-  double noise_var0 = 0.0;    ///< cam0 image noise variance (grey levels^2; 0 when zncc_noise_aware is off)
-  std::vector<Track> tracks;  ///< the tracks output by that frame
+  std::vector<cv::Mat> pyr0;     ///< cam0 pyramid with derivatives (KLT source)
+  double mean_grey0 = 0.0;       ///< sparse mean grey of cam0 (klt_gain_compensation)
+  double noise_var0 = 0.0;       ///< cam0 image noise variance (grey levels^2; 0 when zncc_noise_aware is off)
+  double patch_noise_var = 0.0;  ///< FrameContext::patch_noise_var of that frame
+  std::vector<Track> tracks;     ///< the tracks output by that frame
 };
 
 /// One stereo frame on its way through the phases.
@@ -62,6 +64,10 @@ struct FrameContext {
   /// cam0 noise sigma (grey levels) for the noise-relative FAST threshold; 0
   /// when neither zncc_noise_aware nor fast_noise_factor asks for it.
   double noise_sigma0 = 0.0;
+  /// Noise variance of a patch as the ZNCC tests see it (grey levels^2;
+  /// zncc_noise_from_stereo): the previous frame's estimate until the stereo
+  /// phase measures this frame's from its established matches; 0 = unknown.
+  double patch_noise_var = 0.0;
 
   RotationPrior prior;        ///< from TemporalPhase::rotationPrior; invalid on a first frame
   std::vector<Track> tracks;  ///< the working set, phase after phase

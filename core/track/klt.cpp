@@ -21,6 +21,10 @@ Klt::Klt(const TrackerConfig& c)
       levels_(c.pyramid_levels),
       min_eig_(c.klt_min_eig) {}
 
+const cv::Mat& Klt::level(const std::vector<cv::Mat>& pyr, int level) {
+  return pyr.at(size_t(level) * matsPerLevel(pyr));
+}
+
 void Klt::buildPyramid(const cv::Mat& img, std::vector<cv::Mat>& pyr, bool with_derivatives) const {
   cv::buildOpticalFlowPyramid(img, pyr, win_, levels_, with_derivatives, cv::BORDER_REFLECT_101, cv::BORDER_CONSTANT,
                               true);

@@ -26,6 +26,9 @@ class Klt {
   void track(const std::vector<cv::Mat>& from, const std::vector<cv::Mat>& to, const std::vector<cv::Point2f>& from_px,
              std::vector<cv::Point2f>& to_px, std::vector<uchar>& status, int max_level) const;
 
+  /// The image of pyramid level `level` (0 = full resolution) of a pyramid built by buildPyramid.
+  static const cv::Mat& level(const std::vector<cv::Mat>& pyr, int level);
+
   /// The whole pyramid: for seeds that may be several pixels off.
   int fullLevels() const { return levels_; }
   /// One level: for seeds within a pixel or two (a back-track, a known depth).

@@ -103,6 +103,19 @@ double bilinearNoiseGain(const cv::Point2f& p) {
   return ((1.0 - ax) * (1.0 - ax) + ax * ax) * ((1.0 - ay) * (1.0 - ay) + ay * ay);
 }
 
+double patchNoiseVar(double image_noise_var, const cv::Point2f& p, double patch_noise_var) {
+  return std::max(image_noise_var * bilinearNoiseGain(p), patch_noise_var);
+}
+
+double noiseVarianceFromZncc(const ZnccResult& z) {
+  if (!(z.var_a > 0.0 && z.var_b > 0.0)) return 0.0;
+  if (z.zncc <= 0.0) return std::min(z.var_a, z.var_b);
+  // rho^2 = (1 - n a)(1 - n b), a = 1/var_a, b = 1/var_b: the smaller root.
+  const double a = 1.0 / z.var_a, b = 1.0 / z.var_b, rho2 = std::min(z.zncc * z.zncc, 1.0);
+  const double disc = (a - b) * (a - b) + 4.0 * a * b * rho2;
+  return std::max(0.0, ((a + b) - std::sqrt(disc)) / (2.0 * a * b));
+}
+
 bool znccAccepts(const ZnccResult& z, double threshold, double noise_var_a, double noise_var_b, double min_factor) {
   if (!(z.var_a > 0.0 && z.var_b > 0.0)) return false;
   const double keep_a = std::max(0.0, 1.0 - noise_var_a / z.var_a);

@@ -46,6 +46,19 @@ double directionalGradientZncc(const float* a, const float* b, int r, double dx,
 /// (1 at integer positions, 1/4 halfway between four pixels).
 double bilinearNoiseGain(const cv::Point2f& p);
 
+/// Noise variance of a patch sampled at p, for the noise-aware tests: the
+/// image's white-noise variance through the bilinear sampling, or
+/// patch_noise_var (noiseVarianceFromZncc over true matches: correlated noise,
+/// which sampling does not average) when that is larger.
+double patchNoiseVar(double image_noise_var, const cv::Point2f& p, double patch_noise_var);
+
+/// The noise variance, equal in both patches, that lowers a perfect match to
+/// z.zncc (znccAccepts' attenuation solved for it; min(var_a, var_b) when
+/// z.zncc <= 0, 0 when it is 1). Over true matches it measures the noise as
+/// the ZNCC tests see it, whatever its spatial structure (the enhancer's
+/// denoising blur leaves low-pass noise that noiseSigmaGrey's Laplacian misses).
+double noiseVarianceFromZncc(const ZnccResult& z);
+
 /// Noise-aware acceptance of a ZNCC: additive noise of variances noise_var_a,
 /// noise_var_b lowers the correlation of a perfect match to
 /// sqrt((1 - noise_var_a / var_a) (1 - noise_var_b / var_b)) (Spearman's

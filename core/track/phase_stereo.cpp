@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "common/image_noise.h"
 #include "common/statistics.h"
 #include "track/grid_detector.h"
 #include "track/stereo_geometry.h"
@@ -16,12 +17,11 @@ StereoPhase::StereoPhase(const StereoCalibration& calibration, const TrackerConf
       model1_(calibration.cam1.model),
       config_(config),
       klt_(config),
-      zncc_{config.zncc_noise_aware, config.zncc_noise_min_factor} {
-  const Eigen::Isometry3d T_C1_C0 = calibration.T_C1_C0();
-  R_C1_C0_ = T_C1_C0.rotation();
-  t_C1_C0_ = T_C1_C0.translation();
-  E_ = essentialMatrix(R_C1_C0_, t_C1_C0_);
-}
+      zncc_{config.zncc_noise_aware, config.zncc_noise_min_factor},
+      R_C1_C0_(calibration.T_C1_C0().rotation()),
+      t_C1_C0_(calibration.T_C1_C0().translation()),
+      E_(essentialMatrix(R_C1_C0_, t_C1_C0_)),
+      search_(model1_, R_C1_C0_, t_C1_C0_, config.stereo_search) {}
 
 double StereoPhase::epipolarPx(const Eigen::Vector2d& xy0, const Eigen::Vector2d& xy1) const {
   return epipolarDistance(E_, xy0, xy1) * model1_.fu();
@@ -44,12 +44,19 @@ void StereoPhase::run(FrameContext& ctx, std::mt19937& rng) {
   for (size_t i = 0; i < n; ++i) p0[i] = tracks[i].uv0;
   std::vector<cv::Point2f> p1 = seeds(ctx);
   ctx.stats.stereo_attempted = int(n);
-  const std::vector<uchar> status = kltTwoPass(ctx, p0, p1);
+  std::vector<uint8_t> has_depth(n), searched(n, 0), searched_out(n, 0);
+  for (size_t i = 0; i < n; ++i) has_depth[i] = tracks[i].depth_m > 0.0;
+  if (config_.stereo_search.level > 0) searchCandidates(ctx, p0, p1, has_depth, searched, searched_out);
+  // 1: KLT on refineLevels() (seeded within a pixel or two), 0: on the full pyramid, 2: none.
+  std::vector<uint8_t> klt_mode(n);
+  for (size_t i = 0; i < n; ++i) klt_mode[i] = searched_out[i] ? 2 : (has_depth[i] || searched[i]) ? 1 : 0;
+  const std::vector<uchar> status = kltTwoPass(ctx, p0, p1, klt_mode);
   std::vector<size_t> fresh;  // candidates (id 0) whose stereo KLT converged
   for (size_t i = 0; i < n; ++i)
     if (tracks[i].id == 0 && status[i]) fresh.push_back(i);
   const std::vector<uint8_t> ambiguous = ambiguousCandidates(ctx, fresh, p0, p1);
-  acceptMatches(ctx, p0, p1, status, ambiguous);
+  if (config_.zncc_noise_aware && config_.zncc_noise_from_stereo) measurePatchNoise(ctx, p0, p1, status, has_depth);
+  acceptMatches(ctx, p0, p1, status, ambiguous, searched, searched_out);
   rejectTemporalCam1(ctx, prev_has_cam1, prev_xy1, rng);
 
   std::vector<double> epi;
@@ -100,15 +107,52 @@ std::vector<cv::Point2f> StereoPhase::seeds(const FrameContext& ctx) const {
   return p1;
 }
 
+void StereoPhase::searchCandidates(FrameContext& ctx, const std::vector<cv::Point2f>& p0, std::vector<cv::Point2f>& p1,
+                                   const std::vector<uint8_t>& has_depth, std::vector<uint8_t>& searched,
+                                   std::vector<uint8_t>& searched_out) {
+  const StereoSearchConfig& sc = config_.stereo_search;
+  const cv::Mat& img0 = Klt::level(ctx.pyr0, sc.level);
+  const cv::Mat& img1 = Klt::level(ctx.pyr1, sc.level);
+  // The noise as the search level sees it: the enhancer's denoising blur
+  // leaves low-pass noise that the level-0 estimate (a Laplacian) misses, and
+  // the pyramid's smoothing and decimation make it nearly white on this level.
+  double nv0 = 0.0, nv1 = 0.0;
+  if (config_.zncc_noise_aware) {
+    const double s0 = noiseSigmaGrey(img0, 2), s1 = noiseSigmaGrey(img1, 2);
+    nv0 = s0 * s0;
+    nv1 = s1 * s1;
+  }
+  search_uv1_.assign(ctx.tracks.size(), cv::Point2f(-1.f, -1.f));
+  for (size_t i = 0; i < ctx.tracks.size(); ++i) {
+    if (ctx.tracks[i].id != 0 || has_depth[i]) continue;
+    const EpipolarMatch m = search_.search(img0, img1, p0[i], ctx.tracks[i].xy0);
+    ZnccResult z;
+    z.zncc = m.zncc;
+    z.var_a = m.var_a;
+    z.var_b = m.var_b;
+    const bool ok =
+        m.found && (config_.zncc_noise_aware ? znccAccepts(z, sc.min_zncc, nv0, nv1, config_.zncc_noise_min_factor)
+                                             : m.zncc >= sc.min_zncc);
+    if (!ok) {
+      searched_out[i] = 1;
+      ++ctx.stats.rejected_stereo_search;
+      continue;
+    }
+    p1[i] = m.uv1;
+    search_uv1_[i] = m.uv1;
+    searched[i] = 1;
+  }
+}
+
 std::vector<uchar> StereoPhase::kltTwoPass(const FrameContext& ctx, const std::vector<cv::Point2f>& p0,
-                                           std::vector<cv::Point2f>& p1) const {
+                                           std::vector<cv::Point2f>& p1, const std::vector<uint8_t>& klt_mode) const {
   const size_t n = p0.size();
   std::vector<uchar> status(n, 0);
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<size_t> idx;
     std::vector<cv::Point2f> a, b;
     for (size_t i = 0; i < n; ++i)
-      if ((ctx.tracks[i].depth_m > 0.0) == (pass == 0)) {
+      if (klt_mode[i] == (pass == 0 ? 1 : 0)) {
         idx.push_back(i);
         a.push_back(p0[i]);
         b.push_back(p1[i]);
@@ -171,9 +215,35 @@ std::vector<uint8_t> StereoPhase::ambiguousCandidates(const FrameContext& ctx, c
   return ambiguous;
 }
 
+void StereoPhase::measurePatchNoise(FrameContext& ctx, const std::vector<cv::Point2f>& p0,
+                                    const std::vector<cv::Point2f>& p1, const std::vector<uchar>& status,
+                                    const std::vector<uint8_t>& has_depth) {
+  // Tracks seeded from their depth are true matches but for a few, so the
+  // median is what noise (and resampling, and the two views' differences)
+  // leaves a true match.
+  const cv::Mat& img0 = ctx.pyr0[0];
+  const cv::Mat& img1 = ctx.pyr1[0];
+  const int zr = config_.patch_window_px / 2, zn = (2 * zr + 1) * (2 * zr + 1);
+  patch_a_.resize(size_t(zn));
+  patch_b_.resize(size_t(zn));
+  std::vector<double> noise;
+  for (size_t i = 0; i < ctx.tracks.size(); ++i) {
+    if (!has_depth[i] || !status[i]) continue;
+    const Eigen::Vector2d x1 = model1_.pixelToNormalized(toEigen(p1[i]));
+    if (!(epipolarPx(ctx.tracks[i].xy0, x1) <= config_.stereo_epipolar_px)) continue;
+    if (!samplePatch(img0, p0[i], zr, patch_a_.data()) || !samplePatch(img1, p1[i], zr, patch_b_.data())) continue;
+    noise.push_back(noiseVarianceFromZncc(znccWithVariances(patch_a_.data(), patch_b_.data(), zn)));
+  }
+  // Fewer: keep the previous frame's value (the median of a handful is chance).
+  constexpr size_t kMinMatches = 8;
+  if (noise.size() >= kMinMatches) ctx.patch_noise_var = upperMedian(noise).value_or(0.0);
+  ctx.stats.noise_sigma_patch = std::sqrt(ctx.patch_noise_var);
+}
+
 void StereoPhase::acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f>& p0,
                                 const std::vector<cv::Point2f>& p1, const std::vector<uchar>& status,
-                                const std::vector<uint8_t>& ambiguous) {
+                                const std::vector<uint8_t>& ambiguous, const std::vector<uint8_t>& searched,
+                                const std::vector<uint8_t>& searched_out) {
   TrackerStats& stats = ctx.stats;
   const cv::Mat& img0 = ctx.pyr0[0];
   const cv::Mat& img1 = ctx.pyr1[0];
@@ -184,6 +254,7 @@ void StereoPhase::acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f
   grad_b_.resize(size_t(zn));
   for (size_t i = 0; i < ctx.tracks.size(); ++i) {
     Track& t = ctx.tracks[i];
+    if (searched_out[i]) continue;  // counted by the search
     if (!status[i] || !inImage(p1[i], img1, config_.track_border_px)) {
       ++stats.stereo_lost_klt;
       continue;
@@ -191,6 +262,15 @@ void StereoPhase::acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f
     if (ambiguous[i]) {
       ++stats.rejected_ambiguous;
       continue;
+    }
+    // KLT refines the search's match; moving further than one search sample
+    // (2^level px) means it left the ZNCC maximum for other structure.
+    if (searched[i]) {
+      const cv::Point2f d = p1[i] - search_uv1_[i];
+      if (std::hypot(d.x, d.y) > float(1 << config_.stereo_search.level)) {
+        ++stats.rejected_stereo_search;
+        continue;
+      }
     }
     const Eigen::Vector2d x1 = model1_.pixelToNormalized(toEigen(p1[i]));
     if (!(epipolarPx(t.xy0, x1) <= config_.stereo_epipolar_px)) {
@@ -210,12 +290,13 @@ void StereoPhase::acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f
     // Appearance: KLT minimises SSD from its seed and can settle on different
     // structure along the epipolar line (the epipolar test cannot see that);
     // the true match correlates at ~0.98, such false ones at ~0.5.
-    if (config_.stereo_min_zncc > 0.0 && samplePatch(img0, p0[i], zr, patch_a_.data()) &&
-        samplePatch(img1, p1[i], zr, patch_b_.data()) &&
+    if (config_.stereo_min_zncc > 0.0 && (!searched[i] || config_.stereo_search.level0_zncc) &&
+        samplePatch(img0, p0[i], zr, patch_a_.data()) && samplePatch(img1, p1[i], zr, patch_b_.data()) &&
         !zncc_.accepts(
             patch_a_.data(), patch_b_.data(), zn,
             t.id == 0 ? std::max(config_.stereo_min_zncc, config_.stereo_new_min_zncc) : config_.stereo_min_zncc,
-            ctx.noise_var0 * bilinearNoiseGain(p0[i]), ctx.noise_var1 * bilinearNoiseGain(p1[i]))) {
+            patchNoiseVar(ctx.noise_var0, p0[i], ctx.patch_noise_var),
+            patchNoiseVar(ctx.noise_var1, p1[i], ctx.patch_noise_var))) {
       ++stats.rejected_zncc_stereo;
       continue;
     }

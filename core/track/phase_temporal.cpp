@@ -160,14 +160,15 @@ void TemporalPhase::checkAppearance(const std::vector<cv::Point2f>& p_prev, cons
     bool ok = true;
     // A patch that does not fit (near the border) cannot be judged: kept.
     if (samplePatch(img, cur[j].uv0, r, patch_b_.data())) {
-      const double noise_b = ctx.noise_var0 * bilinearNoiseGain(cur[j].uv0);
+      const double noise_b = patchNoiseVar(ctx.noise_var0, cur[j].uv0, ctx.patch_noise_var);
       const cv::Point2f& q = p_prev[prev_index[j]];
       if (config_.temporal_min_zncc > 0.0 && samplePatch(prev_img, q, r, patch_a_.data()))
         ok = zncc_.accepts(patch_a_.data(), patch_b_.data(), n, config_.temporal_min_zncc,
-                           prev_noise_var * bilinearNoiseGain(q), noise_b);
+                           patchNoiseVar(prev_noise_var, q, ctx.patch_noise_var), noise_b);
       const BirthPatch* birth = cur[j].birth_patch.get();
       if (ok && config_.birth_min_zncc > 0.0 && birth && int(birth->values.size()) == n)
-        ok = zncc_.accepts(birth->values.data(), patch_b_.data(), n, config_.birth_min_zncc, birth->noise_var, noise_b);
+        ok = zncc_.accepts(birth->values.data(), patch_b_.data(), n, config_.birth_min_zncc,
+                           std::max(birth->noise_var, ctx.patch_noise_var), noise_b);
       // The (cheaper) ZNCC first; alignment only for tracks that passed it.
       if (ok && config_.birth_align && birth && birth->has_align) {
         const AlignResult a =

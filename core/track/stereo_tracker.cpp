@@ -100,6 +100,7 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
     ctx.noise_sigma0 = stats.noise_sigma_cam0;
   }
   if (config_.zncc_noise_aware) {
+    if (prev_.valid) ctx.patch_noise_var = prev_.patch_noise_var;
     ctx.noise_var0 = stats.noise_sigma_cam0 * stats.noise_sigma_cam0;
     if (has_cam1) {
       stats.noise_sigma_cam1 = noiseSigmaGrey(images.cam1);
@@ -159,6 +160,7 @@ FeatureFrame StereoTracker::track(const StereoImages& images) {
   std::swap(prev_.pyr0, pyr0_);
   prev_.mean_grey0 = ctx.mean_grey0;
   prev_.noise_var0 = ctx.noise_var0;
+  prev_.patch_noise_var = ctx.patch_noise_var;
   prev_.t_ns = images.t_ns;
   prev_.valid = true;
   ++frame_index_;

@@ -25,6 +25,17 @@ LandmarkCheckConfig LandmarkCheckConfig::fromYaml(const ConfigNode& n) {
   return c;
 }
 
+StereoSearchConfig StereoSearchConfig::fromYaml(const ConfigNode& n) {
+  StereoSearchConfig c;
+  n.readInRange("level", c.level, 0, 8);
+  n.readInRange("min_depth_m", c.min_depth_m, 0.01, 1e3);
+  n.readInRange("patch_radius_px", c.patch_radius_px, 1, 50);
+  n.readInRange("min_zncc", c.min_zncc, 0.0, 1.0);
+  n.read("level0_zncc", c.level0_zncc);
+  n.finish();
+  return c;
+}
+
 TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   TrackerConfig c;
   n.readInRange("grid_rows", c.grid_rows, 1, 64);
@@ -53,6 +64,7 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("temporal_min_zncc", c.temporal_min_zncc, 0.0, 1.0);
   n.readInRange("birth_min_zncc", c.birth_min_zncc, 0.0, 1.0);
   n.read("zncc_noise_aware", c.zncc_noise_aware);
+  n.read("zncc_noise_from_stereo", c.zncc_noise_from_stereo);
   n.readInRange("new_min_signal_share", c.new_min_signal_share, 0.0, 1.0);
   n.read("birth_align", c.birth_align);
   n.readInRange("birth_max_drift_px", c.birth_max_drift_px, 0.01, 100.0);
@@ -67,6 +79,7 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("stereo_new_lr_check_px", c.stereo_new_lr_check_px, 0.0, 100.0);
   n.readInRange("stereo_new_min_gradient_zncc", c.stereo_new_min_gradient_zncc, 0.0, 1.0);
   n.read("require_stereo_for_new", c.require_stereo_for_new);
+  c.stereo_search = StereoSearchConfig::fromYaml(n.child("stereo_search"));
   c.landmark_check = LandmarkCheckConfig::fromYaml(n.child("landmark_check"));
   c.ransac = RansacConfig::fromYaml(n.child("ransac"));
   n.readInRange("imu_max_gap_s", c.imu_max_gap_s, 1e-4, 10.0);
@@ -108,6 +121,11 @@ void TrackerConfig::validate(const std::string& source) const {
   if (!(landmark_check.gate_cam0_px > 0.0) || !(landmark_check.gate_cam1_px > 0.0))
     bad("landmark_check.gate_cam0_px and landmark_check.gate_cam1_px must be positive");
   if (landmark_check.min_count < 3) bad("landmark_check.min_count must be >= 3 (a pose needs three points)");
+  if (stereo_search.level > pyramid_levels)
+    bad("stereo_search.level (" + std::to_string(stereo_search.level) + ") must not exceed pyramid_levels (" +
+        std::to_string(pyramid_levels) + ")");
+  if (!(stereo_search.min_depth_m > 0.0)) bad("stereo_search.min_depth_m must be positive");
+  if (stereo_search.patch_radius_px < 1) bad("stereo_search.patch_radius_px must be >= 1");
   if (imu_buffer_size < 10) bad("imu_buffer_size must be >= 10");
 }
 

@@ -43,6 +43,29 @@ struct LandmarkCheckConfig {
   static LandmarkCheckConfig fromYaml(const ConfigNode& node);
 };
 
+/// A new feature's first stereo match by a 1-D ZNCC search along its
+/// epipolar curve on a coarse pyramid level (epipolar_search.h), then KLT from
+/// there on levels 1 and 0. YAML sub-map `stereo_search:` of the tracker.
+struct StereoSearchConfig {
+  /// Pyramid level of the search (1 = half resolution); 0 = off (KLT from the
+  /// depth seed through the whole pyramid).
+  int level = 1;
+  double min_depth_m = 0.3;  ///< the curve is searched from infinity to this depth
+  int patch_radius_px = 4;   ///< ZNCC patch (2r+1)^2 at the search level
+  /// The best sample's ZNCC must reach this, scaled by what the noise measured
+  /// at the search level leaves a perfect match (patch_ncc.h, znccAccepts,
+  /// floor zncc_noise_min_factor); 0 = off: the search only seeds KLT, and
+  /// the level-0 stereo ZNCC test judges the match.
+  double min_zncc = 0.0;
+  /// Also apply the level-0 stereo ZNCC test (stereo_new_min_zncc) to the
+  /// refined match; false: the search level's test stands for it (level 0's
+  /// noise estimate misses the enhancer's low-pass noise).
+  bool level0_zncc = true;
+
+  /// Reads the keys of the sub-map (ranges checked, unknown keys rejected).
+  static StereoSearchConfig fromYaml(const ConfigNode& node);
+};
+
 /// Every parameter of StereoTracker; fromYaml reads launch_cfg/params/tracker.yaml.
 struct TrackerConfig {
   // --- Detection: FAST in a grid, only in cells that lack features ---------
@@ -126,6 +149,14 @@ struct TrackerConfig {
   /// Move the track to the aligned position (removes the drift instead of
   /// only bounding it).
   bool birth_align_correct = false;
+  /// Measure the noise of the ZNCC tests also from the stereo matches of
+  /// established tracks (median of noiseVarianceFromZncc, patch_ncc.h, over
+  /// those seeded from a known depth) and use it where it exceeds the image's
+  /// white-noise estimate: enhanced dark frames carry the denoising blur's
+  /// low-pass noise, which lowers every true match's ZNCC but not the
+  /// Laplacian-based estimate. The stereo test uses this frame's value, the
+  /// temporal and birth tests the previous frame's.
+  bool zncc_noise_from_stereo = true;
   /// The noise lowers a threshold by at most this factor.
   double zncc_noise_min_factor = 0.8;
 
@@ -152,6 +183,8 @@ struct TrackerConfig {
   /// structure; a patch whose position along the line only noise fixes fails it.
   double stereo_new_min_gradient_zncc = 0.0;
   bool require_stereo_for_new = true;  ///< new features must match in cam1 when cam1 is present
+  /// YAML sub-map `stereo_search:`: new features' first match by an epipolar search.
+  StereoSearchConfig stereo_search;
 
   // --- Landmark check: multi-frame consistency (landmark_check.h) ----------
   /// YAML sub-map `landmark_check:`.

@@ -13,7 +13,8 @@ std::string TrackerStats::csvHeader() {
          "time_pyramid_ms,time_temporal_ms,time_detect_ms,time_stereo_ms,rejected_zncc_temporal,gain_compensated,"
          "rejected_zncc_stereo,noise_sigma_cam0,noise_sigma_cam1,rejected_birth_drift,birth_drift_px_median,rejected_"
          "noisy_new,time_landmark_ms,landmark_pose_trusted,landmark_count,landmark_residual_px_median,"
-         "rejected_landmark_cam0,rejected_landmark_cam1,rejected_gradient_stereo";
+         "rejected_landmark_cam0,rejected_landmark_cam1,rejected_gradient_stereo,rejected_stereo_search,noise_sigma_"
+         "patch";
 }
 
 std::string TrackerStats::csvRow() const {
@@ -30,7 +31,8 @@ std::string TrackerStats::csvRow() const {
      << ',' << noise_sigma_cam0 << ',' << noise_sigma_cam1 << ',' << rejected_birth_drift << ','
      << birth_drift_px_median << ',' << rejected_noisy_new << ',' << time_landmark_ms << ','
      << int(landmark_pose_trusted) << ',' << landmark_count << ',' << landmark_residual_px_median << ','
-     << rejected_landmark_cam0 << ',' << rejected_landmark_cam1 << ',' << rejected_gradient_stereo;
+     << rejected_landmark_cam0 << ',' << rejected_landmark_cam1 << ',' << rejected_gradient_stereo << ','
+     << rejected_stereo_search << ',' << noise_sigma_patch;
   return os.str();
 }
 

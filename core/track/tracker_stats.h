@@ -49,6 +49,9 @@ struct TrackerStats {
   /// New feature's first match whose derivatives along the epipolar line do not correlate
   /// (stereo_new_min_gradient_zncc).
   int rejected_gradient_stereo = 0;
+  /// New feature whose epipolar search (stereo_search) found no match passing its ZNCC test, or whose KLT
+  /// refinement left the search's sample.
+  int rejected_stereo_search = 0;
   double stereo_epipolar_px_median = -1.0;  ///< over accepted matches, -1 if none
 
   // Landmark check (multi-frame consistency, landmark_check.h)
@@ -61,6 +64,8 @@ struct TrackerStats {
   // Image noise (grey levels, noiseSigmaGrey), for the noise-aware ZNCC tests and the
   // noise-relative FAST threshold (cam0); 0 when not estimated
   double noise_sigma_cam0 = 0.0, noise_sigma_cam1 = 0.0;
+  /// Noise sigma of a patch as the ZNCC tests saw it (zncc_noise_from_stereo; grey levels), 0 when not measured
+  double noise_sigma_patch = 0.0;
 
   // Output
   int features_out = 0;

@@ -31,6 +31,7 @@ temporal_min_zncc: 0.9      # patch (patch_window_px) ZNCC, tracked vs previous 
 birth_min_zncc: 0.95        # patch (patch_window_px) ZNCC, tracked vs the patch at the track's birth (0 = off)
 zncc_noise_aware: true      # scale the three ZNCC thresholds by what the image noise leaves a perfect match
 zncc_noise_min_factor: 0.8  # ... but never by less than this
+zncc_noise_from_stereo: true # ... with the noise also measured from the stereo matches of established tracks (docs/tracker.md)
 new_min_signal_share: 0.8   # new corners need this share of their patch variance to be signal, not noise (0 = off)
 birth_align: true           # align each track to its birth patch; drop it if that is > birth_max_drift_px away
 birth_max_drift_px: 0.5
@@ -46,6 +47,13 @@ stereo_new_min_zncc: 0.92     # the same for a new feature's first match (occlus
 stereo_new_lr_check_px: 0.0   # a new match tracked back cam1 -> cam0 must return within this (px; 0 = off)
 stereo_new_min_gradient_zncc: 0.0  # >0: a new match needs this ZNCC of the patches' derivatives along the epipolar line; 0.6 measured in docs/tracker.md
 require_stereo_for_new: true
+# A new feature's first match: 1-D ZNCC search along its epipolar curve on a pyramid level, then KLT from there
+stereo_search:
+  level: 1                    # pyramid level of the search; 0 = off (KLT from the depth seed, whole pyramid)
+  min_depth_m: 0.3            # the curve from infinity to this depth
+  patch_radius_px: 4          # (2r+1)^2 ZNCC patch on that level
+  min_zncc: 0.0               # >0: the best sample must reach this (noise-scaled on that level); 0 = the level-0 test judges
+  level0_zncc: true           # the refined match also passes stereo_new_min_zncc on level 0
 
 # Landmark check: each stereo track must stay one 3D point under a pose
 # estimated from all of them (catches occlusion-boundary corners)

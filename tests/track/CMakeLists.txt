@@ -2,7 +2,7 @@ lmsckf_gtest(NAME test_track
   SOURCES test_tracker_config.cpp test_gyro_integrator.cpp test_two_point_ransac.cpp test_stereo_geometry.cpp
           test_stereo_tracker_synthetic.cpp test_stereo_tracker_real.cpp
           test_patch_ncc.cpp test_patch_align.cpp test_image_noise.cpp test_landmark_check.cpp test_tracker_phases.cpp
-          test_grid_detector.cpp
+          test_grid_detector.cpp test_epipolar_search.cpp
   DEPS lmsckf_track lmsckf_dataset)
 if(TARGET lmsckf_track_tool)
   lmsckf_gtest(NAME test_track_tool SOURCES test_track_tool.cpp DEPS lmsckf_common opencv_imgcodecs opencv_videoio)

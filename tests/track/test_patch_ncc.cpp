@@ -4,6 +4,7 @@
 #include <random>
 #include <vector>
 
+#include "common/image_noise.h"
 #include "synthetic_rig.h"
 #include "track/patch_ncc.h"
 
@@ -154,4 +155,58 @@ TEST(PatchNcc, GradientZnccAlongTheEpipolarLineNeedsStructureAcrossIt) {
   std::vector<float> flat(n, 30.f);
   EXPECT_EQ(directionalGradientZncc(flat.data(), flat.data(), r, 1.0, 0.0, ga.data(), gb.data()), 0.0);
   EXPECT_EQ(directionalGradientZncc(a.data(), b.data(), 1, 1.0, 0.0, ga.data(), gb.data()), 0.0);
+}
+
+TEST(PatchNcc, NoiseVarianceFromZnccInvertsTheAttenuationAndMeasuresLowPassNoise) {
+  using lmsckf::track::noiseVarianceFromZncc;
+  using lmsckf::track::znccWithVariances;
+  // Exact inversion of sqrt((1 - n / var_a)(1 - n / var_b)).
+  for (const double n : {0.0, 5.0, 40.0, 90.0}) {
+    ZnccResult z;
+    z.var_a = 100.0;
+    z.var_b = 150.0;
+    z.zncc = std::sqrt((1.0 - n / z.var_a) * (1.0 - n / z.var_b));
+    EXPECT_NEAR(noiseVarianceFromZncc(z), n, 1e-6);
+  }
+  ZnccResult anti;
+  anti.var_a = 50.0;
+  anti.var_b = 80.0;
+  anti.zncc = -0.3;
+  EXPECT_DOUBLE_EQ(noiseVarianceFromZncc(anti), 50.0);  // nothing correlates: all noise
+
+  // Two copies of a textured image with independent low-pass noise (white
+  // noise blurred by 2 px, as the enhancer's denoising leaves it), total noise
+  // sigma 8: the Laplacian estimate sees almost none of it, the median over
+  // patch pairs of noiseVarianceFromZncc sees the variance the ZNCC tests
+  // meet (the noise inside a 15 px patch: its variance minus the patch mean's).
+  const cv::Mat tex = lmsckf::test::proceduralTexture(400, 300, 5);
+  const auto noisy = [&](unsigned seed) {
+    cv::Mat f(tex.size(), CV_32F);
+    cv::theRNG().state = seed;
+    cv::randn(f, 0.0, 1.0);
+    cv::GaussianBlur(f, f, cv::Size(0, 0), 2.0);
+    cv::Scalar m, sd;
+    cv::meanStdDev(f, m, sd);
+    cv::Mat t, out;
+    tex.convertTo(t, CV_32F, 0.5, 64.0);  // half contrast, no clipping
+    t += f * (8.0 / sd[0]);
+    t.convertTo(out, CV_8U);
+    return out;
+  };
+  const cv::Mat a = noisy(1), b = noisy(2);
+  EXPECT_LT(lmsckf::noiseSigmaGrey(a), 2.0);
+  std::vector<double> n;
+  std::vector<float> pa(225), pb(225);
+  for (int v = 20; v < 280; v += 15)
+    for (int u = 20; u < 380; u += 15) {
+      ASSERT_TRUE(samplePatch(a, cv::Point2f(float(u), float(v)), 7, pa.data()));
+      ASSERT_TRUE(samplePatch(b, cv::Point2f(float(u), float(v)), 7, pb.data()));
+      const ZnccResult z = znccWithVariances(pa.data(), pb.data(), 225);
+      if (z.var_a > 4.0 * 64.0) n.push_back(noiseVarianceFromZncc(z));  // patches with texture
+    }
+  ASSERT_GT(n.size(), 100u);
+  std::nth_element(n.begin(), n.begin() + long(n.size() / 2), n.end());
+  // The in-patch part of the blurred noise: its autocorrelation is a Gaussian of sigma 2 sqrt(2) px, so the
+  // mean of a 15x15 patch keeps (sqrt(2 pi) 2 sqrt(2) / 15)^2 = 22 % of its variance.
+  EXPECT_NEAR(std::sqrt(n[n.size() / 2]), 8.0 * std::sqrt(1.0 - 0.22), 0.8);
 }

@@ -316,7 +316,7 @@ TEST(StereoTrackerSynthetic, LeftRightCheckRejectsUnrelatedRightImage) {
   EXPECT_GT(tracker.lastStats().stereo_matched, 120);
 }
 
-// The gradient test of a new feature's first match (on by default): with the
+// The gradient test of a new feature's first match (off by default): with the
 // ZNCC test off, matches of an unrelated right image pass the epipolar band;
 // their derivatives along the epipolar line do not correlate. The true right
 // image keeps its matches.
@@ -326,6 +326,9 @@ TEST(StereoTrackerSynthetic, GradientTestRejectsUnrelatedRightImage) {
     TrackerConfig cfg;
     cfg.stereo_min_zncc = 0.0;
     cfg.stereo_new_min_gradient_zncc = min_gradient_zncc;
+    // KLT's matches from the infinity seed: the epipolar search would hand the test the line's best
+    // look-alikes instead (it keeps 4 of 13, the search's own test is test_epipolar_search.cpp).
+    cfg.stereo_search.level = 0;
     return statsWithUnrelatedRightImage(sc, cfg);
   };
   const TrackerStats off = run(0.0), on = run(0.6);

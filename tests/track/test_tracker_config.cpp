@@ -53,6 +53,25 @@ TEST(TrackerConfig, ReadsKeys) {
   EXPECT_EQ(r.ransac.max_iterations, 50);
   EXPECT_DOUBLE_EQ(r.ransac.confidence, 0.99);
   EXPECT_DOUBLE_EQ(r.ransac.static_motion_px, 0.25);
+  const TrackerConfig s = TrackerConfig::fromYaml(ConfigNode::parse(
+      "zncc_noise_from_stereo: true\nstereo_search:\n  level: 2\n  min_depth_m: 0.5\n  patch_radius_px: 3\n"
+      "  min_zncc: 0.7\n  level0_zncc: false\n"));
+  EXPECT_TRUE(s.zncc_noise_from_stereo);
+  EXPECT_EQ(s.stereo_search.level, 2);
+  EXPECT_DOUBLE_EQ(s.stereo_search.min_depth_m, 0.5);
+  EXPECT_EQ(s.stereo_search.patch_radius_px, 3);
+  EXPECT_DOUBLE_EQ(s.stereo_search.min_zncc, 0.7);
+  EXPECT_FALSE(s.stereo_search.level0_zncc);
+}
+
+TEST(TrackerConfig, StereoSearchLevelMustExistInThePyramid) {
+  try {
+    TrackerConfig::fromYaml(ConfigNode::parse("pyramid_levels: 1\nstereo_search:\n  level: 2\n", "tracker.yaml"));
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("stereo_search.level"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_search:\n  levl: 1\n")), ConfigError);
 }
 
 TEST(TrackerConfig, SubMapErrorsNameTheNestedKey) {

@@ -1,0 +1,70 @@
+#include "track/epipolar_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "track/patch_ncc.h"
+#include "track/track.h"
+
+namespace lmsckf::track {
+
+EpipolarSearch::EpipolarSearch(const CameraModel& cam1, const Eigen::Matrix3d& R_C1_C0, const Eigen::Vector3d& t_C1_C0,
+                               const StereoSearchConfig& config)
+    : cam1_(cam1), R_C1_C0_(R_C1_C0), t_C1_C0_(t_C1_C0), config_(config) {
+  const int side = 2 * config_.patch_radius_px + 1;
+  patch_a_.resize(size_t(side * side));
+  patch_b_.resize(size_t(side * side));
+}
+
+EpipolarMatch EpipolarSearch::search(const cv::Mat& img0_level, const cv::Mat& img1_level, const cv::Point2f& uv0,
+                                     const Eigen::Vector2d& xy0) {
+  EpipolarMatch m;
+  const int r = config_.patch_radius_px, n_px = (2 * r + 1) * (2 * r + 1);
+  const float scale = 1.0f / float(1 << config_.level);
+  if (!samplePatch(img0_level, uv0 * scale, r, patch_a_.data())) return m;
+  // Points on the ray: R x0 + rho t with rho = 1 / depth (rho = 0: infinity).
+  const Eigen::Vector3d ray = R_C1_C0_ * xy0.homogeneous();
+  const double rho_max = 1.0 / config_.min_depth_m;
+  const auto at = [&](double rho) { return cam1_.project(ray + rho * t_C1_C0_); };
+  const std::optional<Eigen::Vector2d> far = at(0.0), near = at(rho_max);
+  if (!far || !near) return m;
+  // One sample per level pixel (the curve is nearly straight over this range).
+  const int n = std::clamp(int(std::ceil((*near - *far).norm() * double(scale))) + 1, 2, 4096);
+  zncc_.assign(size_t(n), -2.0);
+  var_b_.assign(size_t(n), 0.0);
+  uv_.assign(size_t(n), cv::Point2f());
+  int best = -1;
+  for (int k = 0; k < n; ++k) {
+    const std::optional<Eigen::Vector2d> uv = at(rho_max * k / (n - 1));
+    if (!uv || !uv->allFinite()) continue;
+    uv_[size_t(k)] = toCv(*uv);
+    if (!samplePatch(img1_level, uv_[size_t(k)] * scale, r, patch_b_.data())) continue;
+    const ZnccResult z = znccWithVariances(patch_a_.data(), patch_b_.data(), n_px);
+    zncc_[size_t(k)] = z.zncc;
+    var_b_[size_t(k)] = z.var_b;
+    m.var_a = z.var_a;
+    if (best < 0 || z.zncc > zncc_[size_t(best)]) best = k;
+  }
+  if (best < 0) return m;
+  m.found = true;
+  m.zncc = zncc_[size_t(best)];
+  m.var_b = var_b_[size_t(best)];
+  m.uv1 = uv_[size_t(best)];
+  // Sub-sample: the parabola through the best sample and its neighbours.
+  if (best > 0 && best + 1 < n && zncc_[size_t(best - 1)] > -2.0 && zncc_[size_t(best + 1)] > -2.0) {
+    const double zl = zncc_[size_t(best - 1)], zc = m.zncc, zr = zncc_[size_t(best + 1)];
+    const double den = zl - 2.0 * zc + zr;
+    if (den < 0.0) {
+      const double d = std::clamp(0.5 * (zl - zr) / den, -0.5, 0.5);
+      const cv::Point2f& o = uv_[size_t(d < 0.0 ? best - 1 : best + 1)];
+      m.uv1 += (o - m.uv1) * float(std::abs(d));
+    }
+  }
+  for (int k = 1; k + 1 < n; ++k)
+    if (std::abs(k - best) > 2 && zncc_[size_t(k)] >= zncc_[size_t(k - 1)] && zncc_[size_t(k)] >= zncc_[size_t(k + 1)])
+      m.second_zncc = std::max(m.second_zncc, zncc_[size_t(k)]);
+  return m;
+}
+
+}  // namespace lmsckf::track
