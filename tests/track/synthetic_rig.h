@@ -43,6 +43,30 @@ inline cv::Mat proceduralTexture(int width, int height, unsigned seed) {
   return img;
 }
 
+/// `tex` at half contrast (no clipping), shifted left by shift_px, plus
+/// white noise blurred by blur_px and scaled to a total sigma of `sigma` grey
+/// levels (the low-pass noise the enhancer's denoising leaves); seed: cv::theRNG.
+inline cv::Mat withLowPassNoise(const cv::Mat& tex, double shift_px, double sigma, double blur_px, unsigned seed) {
+  cv::Mat t;
+  tex.convertTo(t, CV_32F, 0.5, 64.0);
+  if (shift_px != 0.0) {
+    const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, -shift_px, 0, 1, 0);
+    cv::warpAffine(t, t, M, t.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  }
+  if (sigma > 0.0) {
+    cv::Mat f(t.size(), CV_32F);
+    cv::theRNG().state = seed;
+    cv::randn(f, 0.0, 1.0);
+    cv::GaussianBlur(f, f, cv::Size(0, 0), blur_px);
+    cv::Scalar m, sd;
+    cv::meanStdDev(f, m, sd);
+    t += f * (sigma / sd[0]);
+  }
+  cv::Mat out;
+  t.convertTo(out, CV_8U);
+  return out;
+}
+
 /// Homography of a pure rotation for a pinhole model: u_cur = K R_cur_prev K^-1 u_prev.
 inline cv::Mat rotationHomography(const CameraModel& m, const Eigen::Matrix3d& R_cur_prev) {
   Eigen::Matrix3d K;

@@ -21,23 +21,9 @@ namespace {
 
 constexpr double kDepthM = 0.6;  // disparity f b / z = 460 * 0.11 / 0.6 = 84.3 px
 
-/// The texture at half contrast plus independent white noise blurred by 1.5 px (total sigma `sigma`, as the
-/// enhancer's denoising leaves it), shifted left by `shift_px` (cam1 of a fronto-parallel plane).
+/// A view of the plane (shifted left by shift_px: cam1) with noise blurred by 1.5 px, total sigma `sigma`.
 cv::Mat noisyView(const cv::Mat& tex, double shift_px, double sigma, unsigned seed) {
-  cv::Mat t;
-  tex.convertTo(t, CV_32F, 0.5, 64.0);
-  const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, -shift_px, 0, 1, 0);
-  cv::warpAffine(t, t, M, t.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
-  cv::Mat f(t.size(), CV_32F);
-  cv::theRNG().state = seed;
-  cv::randn(f, 0.0, 1.0);
-  cv::GaussianBlur(f, f, cv::Size(0, 0), 1.5);
-  cv::Scalar m, sd;
-  cv::meanStdDev(f, m, sd);
-  t += f * (sigma / sd[0]);
-  cv::Mat out;
-  t.convertTo(out, CV_8U);
-  return out;
+  return test::withLowPassNoise(tex, shift_px, sigma, 1.5, seed);
 }
 
 struct Pair {

@@ -180,20 +180,8 @@ TEST(PatchNcc, NoiseVarianceFromZnccInvertsTheAttenuationAndMeasuresLowPassNoise
   // patch pairs of noiseVarianceFromZncc sees the variance the ZNCC tests
   // meet (the noise inside a 15 px patch: its variance minus the patch mean's).
   const cv::Mat tex = lmsckf::test::proceduralTexture(400, 300, 5);
-  const auto noisy = [&](unsigned seed) {
-    cv::Mat f(tex.size(), CV_32F);
-    cv::theRNG().state = seed;
-    cv::randn(f, 0.0, 1.0);
-    cv::GaussianBlur(f, f, cv::Size(0, 0), 2.0);
-    cv::Scalar m, sd;
-    cv::meanStdDev(f, m, sd);
-    cv::Mat t, out;
-    tex.convertTo(t, CV_32F, 0.5, 64.0);  // half contrast, no clipping
-    t += f * (8.0 / sd[0]);
-    t.convertTo(out, CV_8U);
-    return out;
-  };
-  const cv::Mat a = noisy(1), b = noisy(2);
+  const cv::Mat a = lmsckf::test::withLowPassNoise(tex, 0.0, 8.0, 2.0, 1);
+  const cv::Mat b = lmsckf::test::withLowPassNoise(tex, 0.0, 8.0, 2.0, 2);
   EXPECT_LT(lmsckf::noiseSigmaGrey(a), 2.0);
   std::vector<double> n;
   std::vector<float> pa(225), pb(225);
