@@ -39,7 +39,7 @@ std::vector<SynthImuSample> synthesizeImu(const SplineTrajectory& traj, const Ei
   const double dt = 1.0 / rate_hz;
   const double sg = cfg.gyro_noise_density * std::sqrt(rate_hz), sa = cfg.acc_noise_density * std::sqrt(rate_hz);
   const double sbg = cfg.gyro_random_walk * std::sqrt(dt), sba = cfg.acc_random_walk * std::sqrt(dt);
-  auto g3 = [&]() { return Eigen::Vector3d(gauss(), gauss(), gauss()); };
+  auto g3 = [&]() { return drawVector3(gauss); };
 
   std::vector<SynthImuSample> out;
   out.reserve(stamps_ns.size());

@@ -6,6 +6,7 @@
 // specified by the standard); per-pixel sensor noise uses xoshiro256** for
 // speed, seeded per (sequence seed, frame, camera) so frames can be rendered
 // in any order on any number of threads with identical output.
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -59,6 +60,26 @@ class Gaussian {
   double spare_ = 0.0;
   bool has_spare_ = false;
 };
+
+/// A vector of three draws of `draw()`, drawn z first, then y, then x. The order in which the arguments of a call
+/// are evaluated is unspecified (gcc: right to left, clang: left to right), so Eigen::Vector3d(draw(), draw(),
+/// draw()) is another sequence with each compiler; this is gcc's order in sequenced statements, so a seed gives
+/// the same vectors with every compiler and gcc builds keep the ones they had.
+template <typename Draw>
+Eigen::Vector3d drawVector3(Draw&& draw) {
+  const double z = draw();
+  const double y = draw();
+  const double x = draw();
+  return Eigen::Vector3d(x, y, z);
+}
+
+/// Two draws of `draw()`, y first (see drawVector3).
+template <typename Draw>
+Eigen::Vector2d drawVector2(Draw&& draw) {
+  const double y = draw();
+  const double x = draw();
+  return Eigen::Vector2d(x, y);
+}
 
 /// Uniform in [lo, hi) from a std::mt19937_64 (portable, unlike uniform_real_distribution).
 inline double uniform(std::mt19937_64& rng, double lo, double hi) {

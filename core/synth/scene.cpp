@@ -95,17 +95,21 @@ Scene Scene::build(const std::vector<Eigen::Vector3d>& path_W, const SceneConfig
   for (int placed = 0, attempt = 0; placed < cfg.objects && attempt < 400 * std::max(1, cfg.objects); ++attempt) {
     SceneBox b;
     const double kind = uniform(rng, 0.0, 1.0);
+    // Each size and position draws z first, then y, then x: see drawVector3.
     if (kind < 0.5) {  // crate
-      b.half = Eigen::Vector3d(uniform(rng, 0.2, 0.6), uniform(rng, 0.2, 0.6), uniform(rng, 0.2, 0.5));
+      const double hz = uniform(rng, 0.2, 0.5), hy = uniform(rng, 0.2, 0.6);
+      b.half = Eigen::Vector3d(uniform(rng, 0.2, 0.6), hy, hz);
     } else if (kind < 0.8) {  // cabinet / shelf
-      b.half = Eigen::Vector3d(uniform(rng, 0.3, 0.9), uniform(rng, 0.2, 0.4), uniform(rng, 0.5, 1.1));
+      const double hz = uniform(rng, 0.5, 1.1), hy = uniform(rng, 0.2, 0.4);
+      b.half = Eigen::Vector3d(uniform(rng, 0.3, 0.9), hy, hz);
     } else {  // pillar, floor to ceiling
       const double w = uniform(rng, 0.12, 0.3);
       b.half = Eigen::Vector3d(w, w, 0.5 * room_h - 0.001);
     }
     b.half.z() = std::min(b.half.z(), 0.5 * room_h - 0.001);
     b.yaw = uniform(rng, -0.8, 0.8);
-    b.center = Eigen::Vector3d(uniform(rng, lo.x(), hi.x()), uniform(rng, lo.y(), hi.y()), lo.z() + b.half.z());
+    const double cy = uniform(rng, lo.y(), hi.y());
+    b.center = Eigen::Vector3d(uniform(rng, lo.x(), hi.x()), cy, lo.z() + b.half.z());
     // Some crates are stacked on a virtual shelf height, for depth variety in z.
     if (kind < 0.15) b.center.z() += uniform(rng, 0.3, 1.0);
     b.finalize();

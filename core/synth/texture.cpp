@@ -137,7 +137,8 @@ TextureBank TextureBank::procedural(uint64_t seed, int count) {
     acc.convertTo(img, CV_8U);
     const int shapes = 30 + (i % 3) * 20;
     for (int s = 0; s < shapes; ++s) {
-      const cv::Point c(rng.uniform(0, n), rng.uniform(0, n));
+      const int cy = rng.uniform(0, n);  // y first (drawVector2)
+      const cv::Point c(rng.uniform(0, n), cy);
       const int r = rng.uniform(4, 40);
       const cv::Scalar col(rng.uniform(0, 255));
       if ((i + s) % 2 == 0) {

@@ -9,6 +9,7 @@
 
 #include "bias/attitude_kinematics.h"
 #include "common/types.h"
+#include "synth/random.h"
 
 namespace lmsckf::test {
 
@@ -39,9 +40,9 @@ inline std::vector<ImuSample> makeSyntheticImu(const SyntheticImuSpec& spec) {
     ImuSample s;
     s.t_ns = 1'000'000'000LL + toNanoseconds(t);
     const Eigen::Vector3d w = spec.rate_I(t);
-    s.gyro_radps = w + spec.bias_radps + spec.gyro_sigma_radps * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
-    s.acc_mps2 = bias::predictedGravity(q, 9.81) + spec.lin_acc_I(t) +
-                 spec.acc_sigma_mps2 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    const auto draw = [&] { return n01(rng); };
+    s.gyro_radps = w + spec.bias_radps + spec.gyro_sigma_radps * synth::drawVector3(draw);
+    s.acc_mps2 = bias::predictedGravity(q, 9.81) + spec.lin_acc_I(t) + spec.acc_sigma_mps2 * synth::drawVector3(draw);
     out.push_back(s);
     for (int j = 0; j < sub; ++j) q = bias::integrateQuaternion(q, spec.rate_I(t + (j + 0.5) * dt / sub), dt / sub);
     q.normalize();

@@ -60,9 +60,9 @@ TEST(GyroBiasCorrector, WithoutZeroRateUpdatesTheGravityAxisStaysUnobservable) {
   const Eigen::Vector3d b = c.estimate().bias_radps;
   EXPECT_NEAR(b.x(), 0.01, 1e-3);
   EXPECT_NEAR(b.y(), -0.02, 1e-3);
-  // Stays at its prior (0), not pulled towards 0.03: no spurious information. What leaks through the
-  // linearization at the attitude estimate is rounding-sensitive: 2e-4 with gcc, 7.3e-4 with clang (-O1/-O2);
-  // a filter that gained information along gravity would move towards 0.03.
+  // Stays at its prior (0), not pulled towards 0.03: no spurious information. How far it wanders is set by the
+  // noise realization (this seed: -6e-5; 20 realizations, seeds 1-10 each drawn in two orders: |b_z| <= 9e-4); a
+  // filter that gained information along gravity would move towards 0.03.
   EXPECT_NEAR(b.z(), 0.0, 1.5e-3);
   const auto obs = c.observability();
   EXPECT_NEAR(obs.gravity_dir_I.z(), 1.0, 1e-3);

@@ -12,6 +12,7 @@
 #include "common/feature_frame.h"
 #include "common/types.h"
 #include "dataset/calibration.h"
+#include "synth/random.h"
 
 namespace lmsckf::msckf::test {
 
@@ -133,6 +134,7 @@ class Simulator {
 
   void makeImu() {
     std::normal_distribution<double> n(0.0, 1.0);
+    const auto draw = [&] { return n(rng_); };
     const double sg = cfg_.imu_noise ? calib_.imu.gyro_noise_density * std::sqrt(cfg_.imu_rate_hz) : 0.0;
     const double sa = cfg_.imu_noise ? calib_.imu.acc_noise_density * std::sqrt(cfg_.imu_rate_hz) : 0.0;
     const int64_t dt_ns = toNanoseconds(1.0 / cfg_.imu_rate_hz);
@@ -140,15 +142,15 @@ class Simulator {
       const Truth x = truth(toSeconds(t));
       ImuSample s;
       s.t_ns = t + t0_ns_;
-      s.gyro_radps = x.w_I + cfg_.b_g + sg * Eigen::Vector3d(n(rng_), n(rng_), n(rng_));
-      s.acc_mps2 =
-          x.R_G_I.transpose() * (x.a_G - gravity()) + cfg_.b_a + sa * Eigen::Vector3d(n(rng_), n(rng_), n(rng_));
+      s.gyro_radps = x.w_I + cfg_.b_g + sg * synth::drawVector3(draw);
+      s.acc_mps2 = x.R_G_I.transpose() * (x.a_G - gravity()) + cfg_.b_a + sa * synth::drawVector3(draw);
       imu.push_back(s);
     }
   }
 
   void makeFrames() {
     std::normal_distribution<double> n(0.0, 1.0);
+    const auto draw = [&] { return n(rng_); };
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const Eigen::Isometry3d T_C0_I = calib_.T_C0_I(), T_C1_I = calib_.T_C1_I();
     const double fu = calib_.cam0.model.fu(), sn = cfg_.pixel_noise_px / fu;
@@ -192,11 +194,11 @@ class Simulator {
         o.age = ++age[i];
         Eigen::Vector2d xy0 = Eigen::Vector2d::Zero(), uv0 = xy0, xy1 = xy0, uv1 = xy0;
         project(T_C0_I, calib_.cam0, landmarks[i], xy0, uv0);
-        o.xy0_norm = xy0 + sn * Eigen::Vector2d(n(rng_), n(rng_));
+        o.xy0_norm = xy0 + sn * synth::drawVector2(draw);
         o.uv0_px = uv0;
         o.has_cam1 = project(T_C1_I, calib_.cam1, landmarks[i], xy1, uv1);
         if (o.has_cam1) {
-          o.xy1_norm = xy1 + sn * Eigen::Vector2d(n(rng_), n(rng_));
+          o.xy1_norm = xy1 + sn * synth::drawVector2(draw);
           o.uv1_px = uv1;
         }
         if (cfg_.outlier_fraction > 0.0 && u(rng_) < cfg_.outlier_fraction) {
