@@ -66,3 +66,7 @@ if(LMSCKF_BUILD_TESTS)
   add_custom_target(core_tests)
   add_dependencies(core_tests ${_core_tests})
 endif()
+
+if(CMAKE_UNITY_BUILD)
+  lmsckf_apply_unity_skip()  # cmake/lmsckf_sanitize.cmake
+endif()

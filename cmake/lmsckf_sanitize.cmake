@@ -36,3 +36,22 @@ if(LMSCKF_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
   message(STATUS "libFuzzer targets: tests/fuzz")
 endif()
+
+# Unity builds (-DCMAKE_UNITY_BUILD=ON, the CI sanitizer tree: tools/sanitize.sh asan-ci) compile all files of a
+# target as one translation unit. These files define a file-local helper under a name that another file of the
+# same binary also uses, so they are compiled on their own (paths relative to the source root).
+set(LMSCKF_UNITY_SKIP
+  tests/dataset/test_calibration_sources.cpp  # excerpt() (test_euroc_reader.cpp)
+  tests/enhance/test_noise_aware.cpp          # withMode() (test_stereo_enhancer.cpp)
+  tests/msckf/test_state.cpp                  # Scene, makeScene() (test_jacobians.cpp)
+  tests/msckf/test_dynamic_init.cpp           # print() (test_filter.cpp)
+  tests/pipeline/test_input_guard.cpp         # imu() (test_ordered_inputs.cpp)
+)
+# Called once every target exists (top-level CMakeLists.txt). A source file's properties belong to the directory
+# that made its target, which is the file's own folder here.
+function(lmsckf_apply_unity_skip)
+  foreach(_f ${LMSCKF_UNITY_SKIP})
+    get_filename_component(_dir ${PROJECT_SOURCE_DIR}/${_f} DIRECTORY)
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/${_f} DIRECTORY ${_dir} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endforeach()
+endfunction()

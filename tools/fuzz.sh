@@ -10,11 +10,12 @@
 # inputs to build-asan/fuzz/<target>/ (crash-*, leak-*, timeout-*). A crash
 # fails the run; keep its input as tests/fuzz/regressions/<target>/reject_*
 # (or accept_*) once fixed: test_fuzz_regressions replays it in every build.
-# Targets run one after another on one core, at nice 10.
+# LMSCKF_FUZZ_JOBS targets run at a time (default 2: one per core), at nice 10.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=20
 runs=""
+jobs=${LMSCKF_FUZZ_JOBS:-2}
 while getopts "t:n:" o; do
   case "$o" in
     t) secs=$OPTARG ;;
@@ -41,15 +42,16 @@ export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTION
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 if [ -n "$runs" ]; then limit=(-runs="$runs"); else limit=(-max_total_time="$secs"); fi
-failed=()
-for t in "${targets[@]}"; do
-  work=build-asan/fuzz/$t
+# One target: its run, its log, its one-line summary in $work/result.
+fuzz_one() {
+  local t=$1 work=build-asan/fuzz/$1 start rc execs cov
   mkdir -p "$work/corpus"
+  rm -f "$work/result"
   start=$(date +%s)
   # max_len: libFuzzer's default (the largest seed, at least 4 KiB); -rss_limit
   # and -malloc_limit catch a reader that believes a length field and
   # allocates gigabytes; -timeout catches a reader that loops.
-  extra=()
+  local extra=()
   # rosbag_storage (Debian's, not instrumented) allocates whatever a record's
   # length field says (up to 4 GiB) and then reads it: out-of-memory and
   # timeouts inside it are a known third-party limitation (docs/quality.md),
@@ -64,11 +66,29 @@ for t in "${targets[@]}"; do
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt" | tail -1)
   [ -z "$execs" ] && execs=$(sed -n 's/^#\([0-9]*\).*/\1/p' "$work/log.txt" | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$work/log.txt" | tail -1 || true)
-  echo "fuzz[$t]: ${execs:-?} inputs in $(($(date +%s) - start)) s, ${cov:-cov: ?}, exit $rc"
+  echo "fuzz[$t]: ${execs:-?} inputs in $(($(date +%s) - start)) s, ${cov:-cov: ?}, exit $rc" > "$work/result"
   if [ $rc -ne 0 ]; then
-    failed+=("$t")
-    grep -E 'ERROR|SUMMARY|runtime error|Test unit written|==[0-9]+==' "$work/log.txt" | head -20 || true
+    grep -E 'ERROR|SUMMARY|runtime error|Test unit written|==[0-9]+==' "$work/log.txt" | head -20 >> "$work/result" || true
   fi
+  return $rc
+}
+
+# LMSCKF_FUZZ_JOBS targets at a time (each fuzzer is one process on one core).
+running=0
+for t in "${targets[@]}"; do
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  fuzz_one "$t" &
+  running=$((running + 1))
+done
+wait || true
+failed=()
+for t in "${targets[@]}"; do
+  r=build-asan/fuzz/$t/result
+  if [ -f "$r" ]; then cat "$r"; else echo "fuzz[$t]: no result"; fi
+  grep -q ', exit 0$' "$r" 2> /dev/null || failed+=("$t")
 done
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz: FAILED: ${failed[*]} (logs and inputs in build-asan/fuzz/<target>/)"

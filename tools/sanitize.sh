@@ -4,10 +4,12 @@
 #   tools/sanitize.sh asan   build-asan/: AddressSanitizer + UBSan (+ the libFuzzer
 #                            targets, same tree); runs every test except the
 #                            labels graph, faults and lint
-#   tools/sanitize.sh asan-ci   the same tree, sized for CI: builds only the
-#                            test binaries without the labels dds, graph, faults
-#                            (target core_tests, with the tools they run) and
-#                            the fuzz targets, and runs those tests
+#   tools/sanitize.sh asan-ci   the same tree, sized for CI (docs/quality.md):
+#                            a unity build of only the test binaries without
+#                            the labels dds, graph, faults (target core_tests,
+#                            with the tools they run) and the fuzz targets; runs
+#                            those tests except the ones listed in
+#                            tools/sanitizers/gcc_only.txt
 #   tools/sanitize.sh tsan   build-tsan/: ThreadSanitizer; builds and runs the
 #                            multi-threaded binaries test_dds and test_graph
 # Any sanitizer report halts the process and fails its test. Extra arguments
@@ -27,16 +29,21 @@ fi
 case "$kind" in
   asan)
     tree=build-asan
-    flags=(-DLMSCKF_SANITIZE=address,undefined -DLMSCKF_FUZZ=ON)
+    flags=(-DLMSCKF_SANITIZE=address,undefined -DLMSCKF_FUZZ=ON -DCMAKE_UNITY_BUILD=OFF)
     targets=(all)
     ctest_args=(-LE 'graph|faults|lint')
     ;;
   asan-ci)
     tree=build-asan
     flags=(-DLMSCKF_SANITIZE=address,undefined -DLMSCKF_FUZZ=ON)
+    # One translation unit per target: the Eigen, OpenCV and gtest headers are
+    # compiled once per library or test binary instead of once per file.
+    flags+=(-DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=0)
     targets=(core_tests fuzz_targets)
-    # The binaries not built here appear to ctest as <binary>_NOT_BUILT.
-    ctest_args=(-LE 'dds|graph|faults|lint' -E '_NOT_BUILT$')
+    # The binaries not built here appear to ctest as <binary>_NOT_BUILT; the
+    # whole-clip runs of gcc_only.txt run in the gcc tree only.
+    gcc_only=$(sed -e 's/#.*//' -e 's/[[:space:]]//g' -e '/^$/d' tools/sanitizers/gcc_only.txt | sed 's/\./\\./g' | paste -sd'|')
+    ctest_args=(-LE 'dds|graph|faults|lint' -E "_NOT_BUILT\$|^(${gcc_only})\$")
     ;;
   tsan)
     tree=build-tsan

@@ -3,10 +3,11 @@
 # warnings-as-errors, checks formatting, runs the whole suite on both cores
 # (the fuzz regressions included: test_fuzz_regressions replays every kept crash
 # input in this gcc build).
-# LMSCKF_SANITIZE_STAGE=1 adds the clang sanitizer tree (AddressSanitizer +
-# UBSan, tools/sanitize.sh asan) and a short run of every fuzz target
-# (tools/fuzz.sh). Not in CI yet: the stage has not been measured end to end
-# on a CI-class machine (docs/quality.md, "CI").
+# Then the sanitizer stage (docs/quality.md, "What runs where"): the clang
+# tree with AddressSanitizer + UBSan sized for CI (tools/sanitize.sh asan-ci:
+# the tests without DDS, minus tools/sanitizers/gcc_only.txt) and a short run
+# of every fuzz target (tools/fuzz.sh, LMSCKF_FUZZ_SECONDS each, two at a time).
+# LMSCKF_SANITIZE_STAGE=0 skips the stage (the gcc suite only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build.sh
@@ -16,8 +17,8 @@ tools/build.sh
 # backend late (8 of its 10 flagged poses; cause not found, docs/reliability.md "CI"). It stays out of CI until
 # that is found; by hand: `ctest -R Faults.KillBackend`.
 (cd build && ctest -j2 --output-on-failure --timeout 600 -E 'Faults\.KillBackend')
-if [ "${LMSCKF_SANITIZE_STAGE:-0}" != 1 ]; then
+if [ "${LMSCKF_SANITIZE_STAGE:-1}" = 0 ]; then
   exit 0
 fi
-tools/sanitize.sh asan
-tools/fuzz.sh -t "${LMSCKF_FUZZ_SECONDS:-15}"
+tools/sanitize.sh asan-ci
+tools/fuzz.sh -t "${LMSCKF_FUZZ_SECONDS:-10}"
