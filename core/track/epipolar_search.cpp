@@ -61,9 +61,6 @@ EpipolarMatch EpipolarSearch::search(const cv::Mat& img0_level, const cv::Mat& i
       m.uv1 += (o - m.uv1) * float(std::abs(d));
     }
   }
-  for (int k = 1; k + 1 < n; ++k)
-    if (std::abs(k - best) > 2 && zncc_[size_t(k)] >= zncc_[size_t(k - 1)] && zncc_[size_t(k)] >= zncc_[size_t(k + 1)])
-      m.second_zncc = std::max(m.second_zncc, zncc_[size_t(k)]);
   return m;
 }
 

@@ -25,8 +25,6 @@ struct EpipolarMatch {
   double zncc = 0.0;   ///< at the best sample
   double var_a = 0.0;  ///< cam0 patch variance at the search level (grey levels^2)
   double var_b = 0.0;  ///< cam1 patch variance at the best sample
-  /// Largest ZNCC of a local maximum more than two samples from the best (-1: none): a look-alike on the line.
-  double second_zncc = -1.0;
 };
 
 /// Searches cam1's epipolar curve of a cam0 bearing; copies the model and the

@@ -111,6 +111,11 @@ void StereoPhase::searchCandidates(FrameContext& ctx, const std::vector<cv::Poin
                                    const std::vector<uint8_t>& has_depth, std::vector<uint8_t>& searched,
                                    std::vector<uint8_t>& searched_out) {
   const StereoSearchConfig& sc = config_.stereo_search;
+  search_uv1_.assign(ctx.tracks.size(), cv::Point2f(-1.f, -1.f));
+  const auto searchable = [&](size_t i) { return ctx.tracks[i].id == 0 && !has_depth[i]; };
+  bool any = false;
+  for (size_t i = 0; i < ctx.tracks.size() && !any; ++i) any = searchable(i);
+  if (!any) return;  // no candidate: skip the level's noise estimate
   const cv::Mat& img0 = Klt::level(ctx.pyr0, sc.level);
   const cv::Mat& img1 = Klt::level(ctx.pyr1, sc.level);
   // The noise as the search level sees it: the enhancer's denoising blur
@@ -122,9 +127,8 @@ void StereoPhase::searchCandidates(FrameContext& ctx, const std::vector<cv::Poin
     nv0 = s0 * s0;
     nv1 = s1 * s1;
   }
-  search_uv1_.assign(ctx.tracks.size(), cv::Point2f(-1.f, -1.f));
   for (size_t i = 0; i < ctx.tracks.size(); ++i) {
-    if (ctx.tracks[i].id != 0 || has_depth[i]) continue;
+    if (!searchable(i)) continue;
     const EpipolarMatch m = search_.search(img0, img1, p0[i], ctx.tracks[i].xy0);
     ZnccResult z;
     z.zncc = m.zncc;

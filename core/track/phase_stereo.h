@@ -59,11 +59,11 @@ class StereoPhase {
   std::vector<uint8_t> ambiguousCandidates(const FrameContext& ctx, const std::vector<size_t>& fresh,
                                            const std::vector<cv::Point2f>& p0,
                                            const std::vector<cv::Point2f>& p1) const;
-  /// Step 4: sets has_cam1 / uv1 / xy1 / depth_m of the matches that pass.
   /// Step 4, zncc_noise_from_stereo: ctx.patch_noise_var from the matches of
   /// the tracks seeded from a depth (has_depth) that pass the epipolar test.
   void measurePatchNoise(FrameContext& ctx, const std::vector<cv::Point2f>& p0, const std::vector<cv::Point2f>& p1,
                          const std::vector<uchar>& status, const std::vector<uint8_t>& has_depth);
+  /// Step 4: sets has_cam1 / uv1 / xy1 / depth_m of the matches that pass.
   /// searched[i]: the candidate's seed came from the epipolar search; searched_out[i]: the search rejected it.
   void acceptMatches(FrameContext& ctx, const std::vector<cv::Point2f>& p0, const std::vector<cv::Point2f>& p1,
                      const std::vector<uchar>& status, const std::vector<uint8_t>& ambiguous,
