@@ -12,9 +12,9 @@ namespace lmsckf::track {
 EpipolarSearch::EpipolarSearch(const CameraModel& cam1, const Eigen::Matrix3d& R_C1_C0, const Eigen::Vector3d& t_C1_C0,
                                const StereoSearchConfig& config)
     : cam1_(cam1), R_C1_C0_(R_C1_C0), t_C1_C0_(t_C1_C0), config_(config) {
-  const int side = 2 * config_.patch_radius_px + 1;
-  patch_a_.resize(size_t(side * side));
-  patch_b_.resize(size_t(side * side));
+  const size_t side = 2 * size_t(config_.patch_radius_px) + 1;
+  patch_a_.resize(side * side);
+  patch_b_.resize(side * side);
 }
 
 EpipolarMatch EpipolarSearch::search(const cv::Mat& img0_level, const cv::Mat& img1_level, const cv::Point2f& uv0,
@@ -52,12 +52,12 @@ EpipolarMatch EpipolarSearch::search(const cv::Mat& img0_level, const cv::Mat& i
   m.var_b = var_b_[size_t(best)];
   m.uv1 = uv_[size_t(best)];
   // Sub-sample: the parabola through the best sample and its neighbours.
-  if (best > 0 && best + 1 < n && zncc_[size_t(best - 1)] > -2.0 && zncc_[size_t(best + 1)] > -2.0) {
-    const double zl = zncc_[size_t(best - 1)], zc = m.zncc, zr = zncc_[size_t(best + 1)];
+  if (best > 0 && best + 1 < n && zncc_[size_t(best) - 1] > -2.0 && zncc_[size_t(best) + 1] > -2.0) {
+    const double zl = zncc_[size_t(best) - 1], zc = m.zncc, zr = zncc_[size_t(best) + 1];
     const double den = zl - 2.0 * zc + zr;
     if (den < 0.0) {
       const double d = std::clamp(0.5 * (zl - zr) / den, -0.5, 0.5);
-      const cv::Point2f& o = uv_[size_t(d < 0.0 ? best - 1 : best + 1)];
+      const cv::Point2f& o = uv_[d < 0.0 ? size_t(best) - 1 : size_t(best) + 1];
       m.uv1 += (o - m.uv1) * float(std::abs(d));
     }
   }
