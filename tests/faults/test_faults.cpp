@@ -251,6 +251,11 @@ class Faults : public ::testing::Test {
       pid = status_[name].detail("pid");
     }
     ASSERT_GT(pid, 0);
+    {
+      // Counted before the signal: a restarted component may publish before its status says it is ready.
+      std::lock_guard<std::mutex> lock(m_);
+      poses_at_kill_ = poses_.size();
+    }
     const auto t_kill = std::chrono::steady_clock::now();
     ASSERT_EQ(kill(static_cast<pid_t>(pid), SIGKILL), 0);
     killed_.insert(name);
@@ -445,6 +450,7 @@ class Faults : public ::testing::Test {
   std::map<std::string, long> first_pid_;
   std::map<std::string, double> max_rss_mib_;
   std::vector<Pose> poses_;
+  size_t poses_at_kill_ = 0;  ///< poses_.size() just before the last killComponent's signal
   std::set<std::string> killed_;
   std::set<long> replay_pids_;
   std::string foreign_;
@@ -490,11 +496,7 @@ TEST_F(Faults, KillTracker) {
 TEST_F(Faults, KillBackendRestartsInANewWorldFrameAndThePlannerKeepsItsSubscription) {
   startReplay({});
   killComponent("msckf_backend");
-  size_t before = 0;
-  {
-    std::lock_guard<std::mutex> lock(m_);
-    before = poses_.size();
-  }
+  const size_t before = poses_at_kill_;
   finish();
   const Status be = status_["msckf_backend"];
   EXPECT_NE(be.detail("pid"), first_pid_["msckf_backend"]);
