@@ -16,6 +16,10 @@ vars:
   tum: /tmp/lmsckf_graph.tum
   # Listener: exit after this many poses (0 = run until the graph stops).
   count: "0"
+  # Replay: play the clip this many times (stamps shifted, tools/soak.sh) and
+  # inject these faults (lmsckf_replay --inject; "" = none).
+  loop: "1"
+  inject: ""
 components:
   - name: stereo_enhancer
     exe: lmsckf_stereo_enhancer
@@ -39,6 +43,7 @@ components:
     restart: on-failure
   - name: replay
     exe: lmsckf_replay
-    args: [--dataset, "${dataset}", --calib, "${calib}", --rate, "${rate}", --wait-for,
+    args: [--dataset, "${dataset}", --calib, "${calib}", --rate, "${rate}", --loop, "${loop}", --inject, "${inject}",
+           --wait-for,
            "stereo_enhancer,gyro_bias_corrector,feature_tracker,msckf_backend,odom_listener"]
     ends_graph: true

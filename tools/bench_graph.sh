@@ -13,7 +13,8 @@
 #
 #   tools/bench_graph.sh [--duration S] [--dataset DIR] [--build DIR] [--work DIR]
 #                        [--graph FILE] [--domain N] [--interval S] [--drain S]
-#                        [--plot [PNG]] [--secure]
+#                        [--plot [PNG]] [--secure] [--rate R] [--loop N]
+#                        [--inject SPEC] [--stats-every S] [--stages] [--warmup S] [--shed-ok]
 #   --duration S   clip length when the clip is generated (default 60)
 #   --dataset DIR  replay this EuRoC-layout folder instead of the synthetic clip
 #   --build DIR    build folder with bin/ (default build)
@@ -29,6 +30,17 @@
 #                  .yaml + _secure.yaml, keystore made in WORK/keystore by
 #                  tools/security/create_keystore.sh) on the same clip; outputs
 #                  in WORK/plain and WORK/secure, comparison in WORK/secure_vs_plain.txt
+#   --rate R       replay rate: realtime (default) or <k>x
+#   --loop N       play the clip N times (lmsckf_replay --loop; default 1)
+#   --inject SPEC  faults for the replay (lmsckf_replay --inject, e.g. burst=20:2:4)
+#   --stats-every S  a second lmsckf_odom_listener beside the graph prints latency
+#                  percentiles per S-second window, collected in
+#                  WORK/latency_windows.csv (default 0 = off; not with --secure)
+#   --stages       that listener also measures the latency at /cam0/image_raw
+#                  (how late the replay itself published)
+#   --warmup S     the RSS slope leaves out the first S s of the run (default 10)
+#   --shed-ok      dropped messages pass when every one is counted (0 lost):
+#                  the overload runs of tools/soak.sh
 # Outputs in WORK: samples.csv (t_s,phase,process,pid,cpu_s,cpu_pct,rss_mib),
 # graph.log (every process's output), status_final.txt, odometry.tum, table.txt.
 set -euo pipefail
@@ -49,6 +61,13 @@ interval=1
 drain=1
 plot=""
 secure=0
+rate=realtime
+loop=1
+inject=""
+stats_every=0
+stages=0
+warmup=10
+shed_ok=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) duration=$2; shift 2 ;;
@@ -62,10 +81,18 @@ while [ $# -gt 0 ]; do
     --plot)
       if [ $# -gt 1 ] && [ "${2#--}" = "$2" ]; then plot=$2; shift 2; else plot=docs/img/bench_graph.png; shift; fi ;;
     --secure) secure=1; shift ;;
+    --rate) rate=$2; shift 2 ;;
+    --loop) loop=$2; shift 2 ;;
+    --inject) inject=$2; shift 2 ;;
+    --stats-every) stats_every=$2; shift 2 ;;
+    --stages) stages=1; shift ;;
+    --warmup) warmup=$2; shift 2 ;;
+    --shed-ok) shed_ok=1; shift ;;
     -h | --help) usage ;;
     *) echo "bench_graph: unknown argument '$1'" >&2; usage ;;
   esac
 done
+[ "$stats_every" = 0 ] || [ "$secure" = 0 ] || { echo "bench_graph: --stats-every is not made for --secure" >&2; exit 2; }
 bin=$build/bin
 for exe in lmsckf_launch lmsckf_replay lmsckf_stereo_enhancer lmsckf_gyro_bias_corrector lmsckf_feature_tracker \
   lmsckf_msckf_backend lmsckf_odom_listener lmsckf_status; do
@@ -106,15 +133,25 @@ csv=$out/samples.csv
 status_txt=$out/status_final.txt
 rm -f "$log" "$csv" "$status_txt" "$out/odometry.tum"
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
-echo "== graph $graph on domain $domain, replay at real time; sampling every ${interval} s (load average $load_before)"
+echo "== graph $graph on domain $domain, replay at $rate (x$loop${inject:+, inject $inject}); sampling every ${interval} s (load average $load_before)"
 "$bin/lmsckf_status" --domain "$domain" --final ${keystore:+--keystore "$keystore"} > "$status_txt" 2> "$out/status.err" &
 status_pid=$!
-"$bin/lmsckf_launch" "$graph" --domain "$domain" --drain-s "$drain" --set dataset="$dataset" --set rate=realtime \
-  --set tum="$out/odometry.tum" ${keystore:+--set keystore="$keystore"} > "$log" 2>&1 &
+"$bin/lmsckf_launch" "$graph" --domain "$domain" --drain-s "$drain" --set dataset="$dataset" --set rate="$rate" \
+  --set tum="$out/odometry.tum" ${keystore:+--set keystore="$keystore"} \
+  $([ "$loop" = 1 ] || echo "--set loop=$loop") ${inject:+--set inject="$inject"} \
+  > "$log" 2>&1 &
 launch_pid=$!
+windows_pid=""
+if [ "$stats_every" != 0 ]; then
+  # A second listener beside the graph's: latency per window (and, with --stages, at /cam0/image_raw).
+  "$bin/lmsckf_odom_listener" --domain "$domain" --quiet --stats-every "$stats_every" \
+    $([ "$stages" = 0 ] || echo --stages) > "$out/windows.log" 2>&1 &
+  windows_pid=$!
+fi
 cleanup() {
   kill -INT "$launch_pid" 2> /dev/null || true
   kill -INT "$status_pid" 2> /dev/null || true
+  [ -z "$windows_pid" ] || kill -INT "$windows_pid" 2> /dev/null || true
 }
 trap 'cleanup; exit 130' INT TERM
 trap 'cleanup' EXIT  # never leave a graph running behind a failed script
@@ -190,6 +227,10 @@ done
 wait "$launch_pid" && launch_rc=0 || launch_rc=$?
 kill -INT "$status_pid" 2> /dev/null || true
 wait "$status_pid" || true
+if [ -n "$windows_pid" ]; then
+  kill -INT "$windows_pid" 2> /dev/null || true
+  wait "$windows_pid" || true
+fi
 trap - INT TERM EXIT
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 
@@ -199,12 +240,12 @@ listener_line=$(grep -a 'odom_listener summary:' "$log" | tail -n 1 || true)
 restarts=$(grep -c '^\[launch\] .*: restart ' "$log" || true)
 table=$out/table.txt
 {
-  echo "== lmsckf graph benchmark: $(basename "$graph"), replay realtime, clip $dataset"
+  echo "== lmsckf graph benchmark: $(basename "$graph"), replay $rate x$loop${inject:+ (inject $inject)}, clip $dataset"
   echo "   $(date -u '+%Y-%m-%d %H:%M UTC'), $ncpu cores, load average before $load_before, after $load_after"
   # Per process: CPU over the publishing phase (replay's first progress line to its exit), RSS at start / middle /
   # end of that phase, max over the process's life, slope of a least-squares line through the phase's RSS after
   # its first 10 s (warm-up), in MiB per minute.
-  awk -F, -v order="replay stereo_enhancer gyro_bias_corrector feature_tracker msckf_backend odom_listener" '
+  awk -F, -v warmup="$warmup" -v order="replay stereo_enhancer gyro_bias_corrector feature_tracker msckf_backend odom_listener" '
     NR == 1 { next }
     {
       n = $3; if (!(n in seen)) { seen[n] = 1; names[++nn] = n }
@@ -226,7 +267,7 @@ table=$out/table.txt
         mid = int((k + 1) / 2)
         t0 = T[n, 1]; sx = sy = sxx = sxy = c = 0
         for (j = 1; j <= k; ++j) {
-          if (T[n, k] - t0 > 20 && T[n, j] < t0 + 10) continue
+          if (T[n, k] - t0 > 2 * warmup && T[n, j] < t0 + warmup) continue
           x = T[n, j] / 60.0; y = R[n, j]; sx += x; sy += y; sxx += x * x; sxy += x * y; ++c
         }
         slope = (c > 1 && c * sxx - sx * sx > 0) ? (c * sxy - sx * sy) / (c * sxx - sx * sx) : 0
@@ -238,7 +279,7 @@ table=$out/table.txt
     }' "$csv"
   echo
   # Messages, hop by hop: received = what the upstream published.
-  awk -v replay="$replay_line" -v listener="$listener_line" -v restarts="$restarts" '
+  awk -v replay="$replay_line" -v listener="$listener_line" -v restarts="$restarts" -v rate="$rate" -v shed_ok="$shed_ok" '
     function num(s, re,   m) { return match(s, re) ? substr(s, RSTART, RLENGTH) + 0 : -1 }
     function after(s, key,   i, t) { i = index(s, key); if (!i) return -1; t = substr(s, i + length(key)); return t + 0 }
     $2 == "alive" { next }
@@ -247,12 +288,12 @@ table=$out/table.txt
       for (i = 10; i <= NF; ++i) {
         if (!split($i, kv, "=")) continue
         d[n, kv[1]] = kv[2]
-        if (kv[1] ~ /(_drops|^bad_input|^dropped|^released_by_timeout)$/) det[n] = det[n] " " $i
+        if (kv[1] ~ /(_drops|^bad_input|^dropped|^released_by_timeout|^transport_lost)$/) det[n] = det[n] " " $i
       }
     }
     END {
       bad = 0
-      frames = after(replay, "summary: realtime, "); if (frames < 0) frames = after(replay, "summary: lossless, ")
+      frames = after(replay, "summary: " rate ", "); if (frames < 0) frames = after(replay, "summary: lossless, ")
       imu = after(replay, "skipped), "); rdrop = after(replay, "; dropped "); late = after(replay, ", late ")
       if (replay == "") { print "replay summary: MISSING (the replay did not finish)"; bad = 1 }
       else printf "replay: published %d frames (%d images), %d IMU samples; dropped %d, late (>20 ms behind) %d\n", frames, 2 * frames, imu, rdrop, late
@@ -263,7 +304,9 @@ table=$out/table.txt
       for (c = 1; c <= 4; ++c) {
         n = comps[c]
         if (!have[n]) { printf "%-20s (no status received)\n", n; bad = 1; continue }
-        dropped = drops[n] + d[n, "pair_drops"] + d[n, "queue_drops"] + d[n, "order_drops"] + d[n, "bad_input"] + d[n, "dropped"]
+        # The status column "drops" repeats the queue_drops detail of the enhancer: counted once.
+        q = d[n, "queue_drops"] > drops[n] ? d[n, "queue_drops"] : drops[n]
+        dropped = q + d[n, "pair_drops"] + d[n, "order_drops"] + d[n, "bad_input"] + d[n, "dropped"]
         if (n == "stereo_enhancer") { want = 2 * frames; rx = sprintf("%d img (%d)", in_[n], want); lost = want - in_[n]; pub = out[n] " pairs" }
         if (n == "gyro_bias_corrector") { want = imu; rx = sprintf("%d imu (%d)", in_[n], want); lost = want - in_[n]; pub = out[n] " bias" }
         if (n == "feature_tracker" || n == "msckf_backend") {
@@ -274,7 +317,10 @@ table=$out/table.txt
           if ((n, "bias_in") in d) { rx = rx sprintf(" + %d bias", d[n, "bias_in"]); lost += out["gyro_bias_corrector"] - d[n, "bias_in"] }
           pub = out[n] (n == "feature_tracker" ? " feat" : " odom")
         }
-        if (dropped != 0 || lost != 0) bad = 1
+        # Samples DDS reported lost to the reader (history overwritten: on_sample_lost) are counted drops.
+        tl = d[n, "transport_lost"] + 0; dropped += tl; lost -= tl
+        if (lost != 0 || (dropped != 0 && !shed_ok)) bad = 1
+        shed += dropped
         printf "%-20s %-42s %-12s %7d %5d %s\n", n, rx, pub, dropped, lost, det[n]
         if (d[n, "released_by_timeout"] > 0) print "   warning: " n " released " d[n, "released_by_timeout"] " frames by timeout"
       }
@@ -290,11 +336,19 @@ table=$out/table.txt
       if (listener != "") {
         printf "latency image scheduled -> odometry received: p50 %.1f ms, p95 %.1f ms, p99 %.1f ms, max %.1f ms (%d poses)\n", after(listener, " p50 "), after(listener, " p95 "), after(listener, " p99 "), after(listener, " max "), poses
       }
-      print(bad ? "RESULT: messages were dropped or lost (or a summary is missing)" : "RESULT: 0 dropped, 0 lost")
+      if (bad) print "RESULT: messages were dropped or lost (or a summary is missing)"
+      else if (shed > 0) printf "RESULT: %d dropped, every one counted, 0 lost\n", shed
+      else print "RESULT: 0 dropped, 0 lost"
       exit bad
     }' "$status_txt" && ok=1 || ok=0
 } | tee "$table"
-grep -q '^RESULT: 0 dropped, 0 lost' "$table" && ok=1 || ok=0
+grep -q '^RESULT: .*0 lost$' "$table" && ok=1 || ok=0
+if [ "$stats_every" != 0 ]; then
+  # The listener's windows ("key value" pairs): one CSV row each, the keys of the first as the header.
+  grep -a '^odom_listener window: ' "$out/windows.log" | sed 's/^.*window: //' | awk '
+    NR == 1 { for (i = 1; i < NF; i += 2) printf "%s%s", (i > 1 ? "," : ""), $i; print "" }
+    { for (i = 2; i <= NF; i += 2) printf "%s%s", (i > 2 ? "," : ""), $i; print "" }' > "$out/latency_windows.csv"
+fi
 echo "(samples: $csv; log: $log; launcher exit $launch_rc)"
 
 }

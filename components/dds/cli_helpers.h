@@ -9,9 +9,11 @@
 
 namespace lmsckf::dds {
 
-/// Wall clock in ns (latency measurement across processes on one host).
-inline int64_t wallNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+/// CLOCK_MONOTONIC (std::chrono::steady_clock on Linux) in ns: one clock for every process on a host, so it
+/// measures latency across processes there; unlike the wall clock it does not step or slew when the time is
+/// set (NTP, a VM's clock sync), which moved a 10-minute soak's latency by seconds. Meaningless across hosts.
+inline int64_t steadyNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 

@@ -1,14 +1,16 @@
 // lmsckf_odom_listener: the example planner-side subscriber.
 //
 //   lmsckf_odom_listener [--topic /lmsckf/odometry]... [--tum FILE] [--count N]
-//                        [--idle-exit S] [--quiet] [--stages] [common DDS flags]
+//                        [--idle-exit S] [--quiet] [--stages] [--stats-every S]
+//                        [common DDS flags]
 //
 // Subscribes nav_msgs/Odometry (reliable, transient-local: joining late still
 // gives the latest poses), writes TUM lines "t[s] x y z qx qy qz qw", prints
-// once a second the rate and the end-to-end latency: receipt wall time minus
-// the wall time at which lmsckf_replay scheduled the frame's images (from
-// the replay's status: clock_t0_ns, clock_wall0_ns, speed; so it is valid
-// for realtime and <k>x replays on the same host). Exits after --count
+// once a second the rate and the end-to-end latency: receipt time minus
+// the time at which lmsckf_replay scheduled the frame's images (from
+// the replay's status: clock_t0_ns, clock_steady0_ns, speed; both on
+// CLOCK_MONOTONIC, so it is valid for realtime and <k>x replays on the same
+// host, and a wall-clock step does not move it). Exits after --count
 // poses, after --idle-exit seconds without a pose (once one arrived), or on
 // Ctrl-C, with a summary (poses, rate, latency p50/p90/p95/p99/max, new
 // world frames). A restarted backend is a new writer on the same topic: the
@@ -17,6 +19,11 @@
 // --stages also subscribes to /cam0/image_raw, /cam0/image_enhanced and
 // /lmsckf/features and reports the same latency at each of them (cumulative:
 // where along the graph the time goes; costs one more image reader each).
+// --stats-every S prints every S seconds one machine-readable line of that
+// window (tools/soak.sh): "odom_listener window: t_s T poses N p50_ms A
+// p90_ms B p99_ms C max_ms D", with --stages also "raw_p50_ms E raw_p99_ms F"
+// (the latency at /cam0/image_raw: how late the replay itself published);
+// latency fields are "nan" when the window had none.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -55,7 +62,10 @@ int run(int argc, char** argv) {
   const double idle_exit_s = std::atof(ldds::takeOption(opt.extra, "--idle-exit", "0").c_str());
   const bool quiet = ldds::takeFlag(opt.extra, "--quiet");
   const bool stages = ldds::takeFlag(opt.extra, "--stages");
+  const double stats_every_s = std::atof(ldds::takeOption(opt.extra, "--stats-every", "0").c_str());
   ldds::rejectUnknown(opt.extra);
+  if (!(stats_every_s >= 0.0) || !std::isfinite(stats_every_s))
+    throw lmsckf::InputError("--stats-every", "expected seconds >= 0 (0 = off)");
 
   std::ofstream tum;
   if (!tum_file.empty()) {
@@ -72,7 +82,7 @@ int run(int argc, char** argv) {
   bool last_flagged = false;
   bool announced_running = false;
   bool have_clock = false;
-  int64_t clock_t0 = 0, wall0 = 0;
+  int64_t clock_t0 = 0, steady0 = 0;
   double speed = 0.0;
   auto last_rx = std::chrono::steady_clock::now();
   const auto t_begin = std::chrono::steady_clock::now();
@@ -84,14 +94,14 @@ int run(int argc, char** argv) {
         std::lock_guard<std::mutex> lock(m);
         for (const auto& kv : s.details()) {
           if (kv.key() == "clock_t0_ns") clock_t0 = std::stoll(kv.value());
-          if (kv.key() == "clock_wall0_ns") wall0 = std::stoll(kv.value());
+          if (kv.key() == "clock_steady0_ns") steady0 = std::stoll(kv.value());
           if (kv.key() == "speed") speed = std::atof(kv.value().c_str());
         }
-        have_clock = speed > 0.0 && wall0 != 0;
+        have_clock = speed > 0.0 && steady0 != 0;
       });
   // Latency of a stamp received now, against the replay's schedule.
   auto latencyMs = [&](int64_t stamp_ns, int64_t rx_ns) {
-    const double sched_ns = static_cast<double>(wall0) + static_cast<double>(stamp_ns - clock_t0) / speed;
+    const double sched_ns = static_cast<double>(steady0) + static_cast<double>(stamp_ns - clock_t0) / speed;
     return (static_cast<double>(rx_ns) - sched_ns) * 1e-6;
   };
   // --stages: cumulative latency at intermediate topics.
@@ -101,7 +111,7 @@ int run(int argc, char** argv) {
   if (stages) {
     stage_ms = {{ldds::topic::kCam0Raw, {}}, {ldds::topic::kCam0Enhanced, {}}, {ldds::topic::kFeatures, {}}};
     auto record = [&](size_t i, const builtin_interfaces::msg::Time& stamp) {
-      const int64_t rx_ns = ldds::wallNowNs();
+      const int64_t rx_ns = ldds::steadyNowNs();
       std::lock_guard<std::mutex> lock(m);
       if (have_clock) stage_ms[i].second.push_back(latencyMs(ldds::fromTimeMsg(stamp), rx_ns));
     };
@@ -123,7 +133,7 @@ int run(int argc, char** argv) {
     readers.push_back(std::make_unique<ldds::Reader<nav_msgs::msg::Odometry>>(
         participant, dds_topic, ldds::StreamQos::estimate(ldds::kOdometryHistoryDepth),
         [&, dds_topic](const nav_msgs::msg::Odometry& msg, const ldds::fdds::SampleInfo&) {
-          const int64_t rx_ns = ldds::wallNowNs();
+          const int64_t rx_ns = ldds::steadyNowNs();
           lmsckf::OdometryEstimate o;
           try {
             o = ldds::fromOdometryMsg(msg, dds_topic);
@@ -178,9 +188,13 @@ int run(int argc, char** argv) {
   {
     std::unique_lock<std::mutex> lock(m);
     auto next_print = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    size_t printed_lat = 0;
+    const auto stats_period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(stats_every_s > 0.0 ? stats_every_s : 1e9));
+    auto next_stats = t_begin + stats_period;
+    size_t printed_lat = 0, stats_lat = 0, stats_raw = 0;
+    uint64_t stats_poses = 0;
     while (!stop) {
-      cv.wait_until(lock, next_print,
+      cv.wait_until(lock, std::min(next_print, next_stats),
                     [&] { return stop.load() || (count > 0 && poses >= static_cast<uint64_t>(count)); });
       if (count > 0 && poses >= static_cast<uint64_t>(count)) break;
       if (poses > 0 && !announced_running) {
@@ -189,6 +203,25 @@ int run(int argc, char** argv) {
       }
       const auto now = std::chrono::steady_clock::now();
       if (idle_exit_s > 0.0 && poses > 0 && now - last_rx > std::chrono::duration<double>(idle_exit_s)) break;
+      if (stats_every_s > 0.0 && now >= next_stats) {
+        next_stats += stats_period;
+        const std::vector<double> win(latency_ms.begin() + static_cast<long>(stats_lat), latency_ms.end());
+        stats_lat = latency_ms.size();
+        std::printf("odom_listener window: t_s %.1f poses %llu p50_ms %.2f p90_ms %.2f p99_ms %.2f max_ms %.2f",
+                    std::chrono::duration<double>(now - t_begin).count(),
+                    static_cast<unsigned long long>(poses - stats_poses), latencyPercentile(win, 50),
+                    latencyPercentile(win, 90), latencyPercentile(win, 99), latencyPercentile(win, 100));
+        if (stages) {
+          const std::vector<double>& raw = stage_ms[0].second;
+          const std::vector<double> raw_win(raw.begin() + static_cast<long>(stats_raw), raw.end());
+          stats_raw = raw.size();
+          std::printf(" raw_p50_ms %.2f raw_p99_ms %.2f", latencyPercentile(raw_win, 50),
+                      latencyPercentile(raw_win, 99));
+        }
+        std::printf("\n");
+        std::fflush(stdout);
+        stats_poses = poses;
+      }
       if (now >= next_print) {
         next_print = now + std::chrono::seconds(1);
         if (!quiet && poses > 0) {

@@ -14,7 +14,9 @@
 //     wrong-encoding=T    ... encoding "rgb8"
 //     wrong-step=T        ... step = width - 1
 //     burst=T:D:K         the stream in [T, T+D) published at K times the replay rate; after it the
-//                         rate is the replay's again (no pause to fall back onto the old schedule)
+//                         rate is the replay's again (no pause to fall back onto the old schedule);
+//                         T counts from the start of the stream across --loop loops (the other
+//                         faults' times are clip times: they recur in every loop)
 // Items may repeat (two gaps). What was injected is counted per kind (counts()).
 #include <cstdint>
 #include <map>

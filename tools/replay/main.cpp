@@ -30,8 +30,9 @@
 // images, IMU gaps, duplicates, swaps, NaN/Inf, corrupt images, a burst); what
 // was injected is in the status details injected_<kind> and the summary.
 // The replay's own status carries the pacing clock (clock_t0_ns,
-// clock_wall0_ns, speed) so lmsckf_odom_listener can measure latency from
-// the scheduled image publication.
+// clock_steady0_ns = CLOCK_MONOTONIC at the schedule's start, speed) so
+// lmsckf_odom_listener can measure latency from the scheduled image
+// publication on the same host.
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -199,7 +200,8 @@ int run(int argc, char** argv) {
   uint64_t frames = 0, imu_count = 0, dropped = 0, late = 0, ack_timeouts = 0, missing_right = 0, skipped = 0;
   lmsckf::pipeline::InputGuard guard = ldds::makeInputGuard("replay");
   const Clock::time_point t_start = Clock::now();
-  const int64_t wall0_ns = ldds::wallNowNs();
+  const int64_t steady0_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(t_start.time_since_epoch()).count();  // = steadyNowNs()
   sensor_msgs::msg::Image msg0, msg1;
   bool interrupted = false;
   std::atomic<bool> stop{false};
@@ -220,7 +222,7 @@ int run(int argc, char** argv) {
   const int64_t loop_shift_ns = span_ns + 50'000'000;
   const int64_t clock_t0_ns = po.start_ns;
   status.setDetail("clock_t0_ns", std::to_string(clock_t0_ns));
-  status.setDetail("clock_wall0_ns", std::to_string(wall0_ns));
+  status.setDetail("clock_steady0_ns", std::to_string(steady0_ns));
   status.setDetail("speed", lossless ? "0" : std::to_string(speed));
   status.setState("publishing");
   Clock::time_point last_progress = Clock::now();
@@ -246,7 +248,9 @@ int run(int argc, char** argv) {
       const int64_t t = (ev.kind == lmsckf::SequencePlayer::Event::Kind::kImu ? ev.imu.t_ns : ev.stereo.t_ns) + shift;
       const int64_t t_clip = t - shift;  // the clip's own time base (fault times)
       if (!lossless) {
-        const double ahead_ns = faults.burstAheadS(t_clip) * 1e9;
+        // Burst times count along the whole stream, not per loop: the schedule they move ahead must not
+        // jump back at a loop's start.
+        const double ahead_ns = faults.burstAheadS(t) * 1e9;
         const auto due = t_start + std::chrono::nanoseconds(
                                        static_cast<int64_t>((static_cast<double>(t - clock_t0_ns) - ahead_ns) / speed));
         const auto now = Clock::now();
