@@ -14,7 +14,6 @@ EpipolarSearch::EpipolarSearch(const CameraModel& cam1, const Eigen::Matrix3d& R
     : cam1_(cam1), R_C1_C0_(R_C1_C0), t_C1_C0_(t_C1_C0), config_(config) {
   const size_t side = 2 * size_t(config_.patch_radius_px) + 1;
   patch_a_.resize(side * side);
-  patch_b_.resize(side * side);
 }
 
 EpipolarMatch EpipolarSearch::search(const cv::Mat& img0_level, const cv::Mat& img1_level, const cv::Point2f& uv0,
@@ -34,18 +33,30 @@ EpipolarMatch EpipolarSearch::search(const cv::Mat& img0_level, const cv::Mat& i
   zncc_.assign(size_t(n), -2.0);
   var_b_.assign(size_t(n), 0.0);
   uv_.assign(size_t(n), cv::Point2f());
-  int best = -1;
+  // Every patch first, then the correlations two at a time.
+  patches_.resize(size_t(n) * size_t(n_px));
+  valid_.clear();
   for (int k = 0; k < n; ++k) {
     const std::optional<Eigen::Vector2d> uv = at(rho_max * k / (n - 1));
     if (!uv || !uv->allFinite()) continue;
     uv_[size_t(k)] = toCv(*uv);
-    if (!samplePatch(img1_level, uv_[size_t(k)] * scale, r, patch_b_.data())) continue;
-    const ZnccResult z = znccWithVariances(patch_a_.data(), patch_b_.data(), n_px);
-    zncc_[size_t(k)] = z.zncc;
-    var_b_[size_t(k)] = z.var_b;
-    m.var_a = z.var_a;
-    if (best < 0 || z.zncc > zncc_[size_t(best)]) best = k;
+    if (samplePatch(img1_level, uv_[size_t(k)] * scale, r, patches_.data() + size_t(k) * size_t(n_px)))
+      valid_.push_back(k);
   }
+  template_.set(patch_a_.data(), n_px);
+  for (size_t j = 0; j < valid_.size(); j += 2) {
+    const size_t k0 = size_t(valid_[j]), k1 = size_t(valid_[std::min(j + 1, valid_.size() - 1)]);
+    ZnccResult z0, z1;
+    template_.match2(patches_.data() + k0 * size_t(n_px), patches_.data() + k1 * size_t(n_px), z0, z1);
+    zncc_[k0] = z0.zncc;
+    var_b_[k0] = z0.var_b;
+    zncc_[k1] = z1.zncc;
+    var_b_[k1] = z1.var_b;
+    m.var_a = z0.var_a;
+  }
+  int best = -1;
+  for (const int k : valid_)
+    if (best < 0 || zncc_[size_t(k)] > zncc_[size_t(best)]) best = k;
   if (best < 0) return m;
   m.found = true;
   m.zncc = zncc_[size_t(best)];

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dataset/camera_model.h"
+#include "track/patch_ncc.h"
 #include "track/tracker_config.h"
 
 namespace lmsckf::track {
@@ -45,7 +46,9 @@ class EpipolarSearch {
   Eigen::Matrix3d R_C1_C0_;
   Eigen::Vector3d t_C1_C0_;
   StereoSearchConfig config_;
-  std::vector<float> patch_a_, patch_b_;
+  std::vector<float> patch_a_, patches_;  ///< cam0 patch; cam1 patches, one per curve sample
+  std::vector<int> valid_;                ///< samples whose patch fits in cam1's level image
+  ZnccTemplate template_;
   std::vector<double> zncc_, var_b_;
   std::vector<cv::Point2f> uv_;
 };

@@ -59,14 +59,12 @@ double zncc(const float* a, const float* b, int n, double min_variance) {
   return znccWithVariances(a, b, n, min_variance).zncc;
 }
 
-ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_variance) {
+namespace {
+
+/// The ZNCC and variances from the five sums over n value pairs: the one
+/// formula of znccWithVariances and ZnccTemplate.
+ZnccResult znccFromSums(double sa, double sb, double saa, double sbb, double sab, int n, double min_variance) {
   ZnccResult r;
-  if (n <= 0) return r;
-  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-  for (int i = 0; i < n; ++i) {
-    const double x = a[i], y = b[i];
-    sa += x, sb += y, saa += x * x, sbb += y * y, sab += x * y;
-  }
   const double ma = sa / n, mb = sb / n;
   const double va = saa / n - ma * ma, vb = sbb / n - mb * mb;
   r.var_a = va;
@@ -74,6 +72,94 @@ ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_v
   if (!(va >= min_variance && vb >= min_variance)) return r;
   r.zncc = (sab / n - ma * mb) / std::sqrt(va * vb);
   return r;
+}
+
+}  // namespace
+
+ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_variance) {
+  if (n <= 0) return ZnccResult();
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  int i = 0;
+#if CV_SIMD128_64F
+  // Lanes (a, b): each sum in the scalar loop's order (bit-identical);
+  // x * y lands in both lanes of the third sum.
+  cv::v_float64x2 s = cv::v_setzero_f64(), ss = cv::v_setzero_f64(), sxy = cv::v_setzero_f64();
+  const auto add = [&](const cv::v_float64x2& p) {
+    s += p;
+    ss += p * p;
+    sxy += p * cv::v_extract<1>(p, p);
+  };
+  for (; i + 4 <= n; i += 4) {
+    cv::v_float32x4 lo, hi;
+    cv::v_zip(cv::v_load(a + i), cv::v_load(b + i), lo, hi);
+    add(cv::v_cvt_f64(lo));
+    add(cv::v_cvt_f64_high(lo));
+    add(cv::v_cvt_f64(hi));
+    add(cv::v_cvt_f64_high(hi));
+  }
+  double lanes[2];
+  cv::v_store(lanes, s);
+  sa = lanes[0], sb = lanes[1];
+  cv::v_store(lanes, ss);
+  saa = lanes[0], sbb = lanes[1];
+  cv::v_store(lanes, sxy);
+  sab = lanes[0];
+#endif
+  for (; i < n; ++i) {
+    const double x = a[i], y = b[i];
+    sa += x, sb += y, saa += x * x, sbb += y * y, sab += x * y;
+  }
+  return znccFromSums(sa, sb, saa, sbb, sab, n, min_variance);
+}
+
+void ZnccTemplate::set(const float* a, int n, double min_variance) {
+  n_ = n;
+  min_variance_ = min_variance;
+  a2_.resize(2 * size_t(std::max(n, 0)));
+  sa_ = 0.0;
+  saa_ = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double x = a[i];
+    a2_[2 * size_t(i)] = a2_[2 * size_t(i) + 1] = x;
+    sa_ += x, saa_ += x * x;
+  }
+}
+
+void ZnccTemplate::match2(const float* b0, const float* b1, ZnccResult& z0, ZnccResult& z1) const {
+  if (n_ <= 0) {
+    z0 = z1 = ZnccResult();
+    return;
+  }
+  double sb[2] = {0, 0}, sbb[2] = {0, 0}, sab[2] = {0, 0};
+  int i = 0;
+#if CV_SIMD128_64F
+  // Lanes (b0, b1), each sum in the scalar order (bit-identical to znccWithVariances).
+  cv::v_float64x2 s = cv::v_setzero_f64(), ss = cv::v_setzero_f64(), sxy = cv::v_setzero_f64();
+  const auto add = [&](const cv::v_float64x2& y, int j) {
+    s += y;
+    ss += y * y;
+    sxy += cv::v_load(a2_.data() + 2 * j) * y;
+  };
+  for (; i + 4 <= n_; i += 4) {
+    cv::v_float32x4 lo, hi;
+    cv::v_zip(cv::v_load(b0 + i), cv::v_load(b1 + i), lo, hi);
+    add(cv::v_cvt_f64(lo), i);
+    add(cv::v_cvt_f64_high(lo), i + 1);
+    add(cv::v_cvt_f64(hi), i + 2);
+    add(cv::v_cvt_f64_high(hi), i + 3);
+  }
+  cv::v_store(sb, s);
+  cv::v_store(sbb, ss);
+  cv::v_store(sab, sxy);
+#endif
+  const float* b[2] = {b0, b1};
+  for (int l = 0; l < 2; ++l)
+    for (int j = i; j < n_; ++j) {
+      const double x = a2_[2 * size_t(j)], y = b[l][j];
+      sb[l] += y, sbb[l] += y * y, sab[l] += x * y;
+    }
+  z0 = znccFromSums(sa_, sb[0], saa_, sbb[0], sab[0], n_, min_variance_);
+  z1 = znccFromSums(sa_, sb[1], saa_, sbb[1], sab[1], n_, min_variance_);
 }
 
 double directionalGradientZncc(const float* a, const float* b, int r, double dx, double dy, float* ga, float* gb,

@@ -29,6 +29,21 @@ struct ZnccResult {
 /// min_variance (a flat patch matches nothing).
 ZnccResult znccWithVariances(const float* a, const float* b, int n, double min_variance = 1.0);
 
+/// One patch correlated with many (the epipolar search): its sums are computed
+/// once and two candidates are correlated at a time. Every result equals
+/// znccWithVariances(a, b, n, min_variance) bit for bit. Copies the patch.
+class ZnccTemplate {
+ public:
+  void set(const float* a, int n, double min_variance = 1.0);
+  /// b0, b1: n values each (may be the same patch).
+  void match2(const float* b0, const float* b1, ZnccResult& z0, ZnccResult& z1) const;
+
+ private:
+  std::vector<double> a2_;  ///< each value twice: one per candidate lane
+  double sa_ = 0.0, saa_ = 0.0, min_variance_ = 1.0;
+  int n_ = 0;
+};
+
 /// ZNCC of the derivatives of two (2r+1)^2 patches (row-major, grey levels)
 /// along the unit direction (dx, dy), on the (2r-1)^2 interior pixels (central
 /// differences); the buffers ga, gb hold (2r-1)^2 floats each. Along the

@@ -53,6 +53,48 @@ TEST(PatchNcc, SampleEqualsTheScalarFormulaBitForBitUpToTheImageEdge) {
   }
 }
 
+TEST(PatchNcc, ZnccEqualsTheScalarSumsBitForBitAndTheTemplateEqualsIt) {
+  // znccWithVariances (two lanes) and ZnccTemplate::match2 (two candidates a lane) must give exactly the
+  // five sequential double sums of the plain loop, for patch sizes with and without a remainder after the
+  // groups of four, and the same patch twice.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> grey(0.f, 255.f);
+  for (const int n : {1, 3, 4, 7, 81, 225}) {
+    const size_t len = static_cast<size_t>(n);
+    std::vector<float> a(len), b(len), c(len);
+    for (int i = 0; i < n; ++i) {
+      a[size_t(i)] = grey(rng);
+      b[size_t(i)] = 0.5f * a[size_t(i)] + 0.5f * grey(rng);
+      c[size_t(i)] = grey(rng);
+    }
+    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+    for (int i = 0; i < n; ++i) {
+      const double x = a[size_t(i)], y = b[size_t(i)];
+      sa += x, sb += y, saa += x * x, sbb += y * y, sab += x * y;
+    }
+    const double ma = sa / n, mb = sb / n, va = saa / n - ma * ma, vb = sbb / n - mb * mb;
+    const ZnccResult z = lmsckf::track::znccWithVariances(a.data(), b.data(), n);
+    EXPECT_EQ(z.var_a, va) << n;
+    EXPECT_EQ(z.var_b, vb) << n;
+    if (n > 1) {
+      EXPECT_EQ(z.zncc, (sab / n - ma * mb) / std::sqrt(va * vb)) << n;
+    }
+    lmsckf::track::ZnccTemplate t;
+    t.set(a.data(), n);
+    ZnccResult zb, zc, zb2, zb3;
+    t.match2(b.data(), c.data(), zb, zc);
+    t.match2(b.data(), b.data(), zb2, zb3);
+    const ZnccResult want_c = lmsckf::track::znccWithVariances(a.data(), c.data(), n);
+    for (const ZnccResult& got : {zb, zb2, zb3}) {
+      EXPECT_EQ(got.zncc, z.zncc) << n;
+      EXPECT_EQ(got.var_a, z.var_a) << n;
+      EXPECT_EQ(got.var_b, z.var_b) << n;
+    }
+    EXPECT_EQ(zc.zncc, want_c.zncc) << n;
+    EXPECT_EQ(zc.var_b, want_c.var_b) << n;
+  }
+}
+
 TEST(PatchNcc, GainInvariantAndSeparatesShiftedTexture) {
   const cv::Mat tex = lmsckf::test::proceduralTexture(200, 200, 5);
   cv::Mat darker;
