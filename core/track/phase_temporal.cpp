@@ -1,5 +1,6 @@
 #include "track/phase_temporal.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/statistics.h"
@@ -78,39 +79,31 @@ void TemporalPhase::run(const PreviousFrame& prev_frame, FrameContext& ctx, std:
     p_pred[i] = prior ? predictPixel(model0_, ctx.prior.R_C0cur_C0prev, prev[i].xy0, prev[i].uv0) : prev[i].uv0;
     p_cur[i] = p_pred[i];
   }
-  std::vector<uchar> status;
-  klt_.track(*prev_pyr, ctx.pyr0, p_prev, p_cur, status, klt_.fullLevels());
-  const cv::Mat& img0 = ctx.pyr0[0];
+  // Gyro-seeded on a few levels first; what that loses, or what fails the
+  // forward-backward check, once more through the whole pyramid from the seed.
+  std::vector<size_t> all(prev.size());
+  for (size_t i = 0; i < prev.size(); ++i) all[i] = i;
+  const int levels = std::min(config_.klt_temporal_levels, klt_.fullLevels());
+  std::vector<uint8_t> result = forwardBackward(*prev_pyr, ctx, p_prev, p_cur, all, levels);
+  if (levels < klt_.fullLevels()) {
+    std::vector<size_t> retry;
+    for (size_t i = 0; i < prev.size(); ++i)
+      if (result[i] != 0) {
+        retry.push_back(i);
+        p_cur[i] = p_pred[i];
+      }
+    const std::vector<uint8_t> again = forwardBackward(*prev_pyr, ctx, p_prev, p_cur, retry, klt_.fullLevels());
+    for (size_t k = 0; k < retry.size(); ++k) result[retry[k]] = again[k];
+  }
   std::vector<size_t> keep;
   keep.reserve(prev.size());
   for (size_t i = 0; i < prev.size(); ++i) {
-    if (status[i] && inImage(p_cur[i], img0, config_.track_border_px))
+    if (result[i] == 0)
       keep.push_back(i);
-    else
+    else if (result[i] == 1)
       ++stats.lost_klt;
-  }
-
-  if (config_.forward_backward_check && !keep.empty()) {
-    std::vector<cv::Point2f> fwd(keep.size()), back(keep.size());
-    for (size_t k = 0; k < keep.size(); ++k) {
-      fwd[k] = p_cur[keep[k]];
-      back[k] = p_prev[keep[k]];
-    }
-    std::vector<uchar> st2;
-    // Seeded at the original position, a correct track returns within a pixel:
-    // one pyramid level suffices, and a wrong one fails to come back anyway.
-    klt_.track(ctx.pyr0, *prev_pyr, fwd, back, st2, klt_.refineLevels());
-    std::vector<size_t> kept2;
-    kept2.reserve(keep.size());
-    const double thr2 = config_.forward_backward_px * config_.forward_backward_px;
-    for (size_t k = 0; k < keep.size(); ++k) {
-      const cv::Point2f d = back[k] - p_prev[keep[k]];
-      if (st2[k] && double(d.x) * d.x + double(d.y) * d.y <= thr2)
-        kept2.push_back(keep[k]);
-      else
-        ++stats.rejected_forward_backward;
-    }
-    keep.swap(kept2);
+    else
+      ++stats.rejected_forward_backward;
   }
 
   // Undistort, then the temporal geometric test on cam0.
@@ -143,6 +136,47 @@ void TemporalPhase::run(const PreviousFrame& prev_frame, FrameContext& ctx, std:
   checkAppearance(p_prev, (*prev_pyr)[0], prev_noise_var, prev_index, ctx);
   stats.tracked = int(ctx.tracks.size());
   stats.prediction_error_px_median = upperMedian(pred_err).value_or(-1.0);
+}
+
+std::vector<uint8_t> TemporalPhase::forwardBackward(const std::vector<cv::Mat>& prev_pyr, const FrameContext& ctx,
+                                                    const std::vector<cv::Point2f>& p_prev,
+                                                    std::vector<cv::Point2f>& p_cur, const std::vector<size_t>& idx,
+                                                    int max_level) const {
+  std::vector<uint8_t> result(idx.size(), 1);
+  if (idx.empty()) return result;
+  std::vector<cv::Point2f> from(idx.size()), to(idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) {
+    from[k] = p_prev[idx[k]];
+    to[k] = p_cur[idx[k]];
+  }
+  std::vector<uchar> status;
+  klt_.track(prev_pyr, ctx.pyr0, from, to, status, max_level);
+  const cv::Mat& img0 = ctx.pyr0[0];
+  std::vector<size_t> fwd;  // entries of idx that KLT kept in the image
+  fwd.reserve(idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) {
+    p_cur[idx[k]] = to[k];
+    if (status[k] && inImage(to[k], img0, config_.track_border_px)) {
+      fwd.push_back(k);
+      result[k] = 0;
+    }
+  }
+  if (!config_.forward_backward_check || fwd.empty()) return result;
+  std::vector<cv::Point2f> cur(fwd.size()), back(fwd.size());
+  for (size_t j = 0; j < fwd.size(); ++j) {
+    cur[j] = to[fwd[j]];
+    back[j] = from[fwd[j]];
+  }
+  std::vector<uchar> st2;
+  // Seeded at the original position, a correct track returns within a pixel:
+  // one pyramid level suffices, and a wrong one fails to come back anyway.
+  klt_.track(ctx.pyr0, prev_pyr, cur, back, st2, klt_.refineLevels());
+  const double thr2 = config_.forward_backward_px * config_.forward_backward_px;
+  for (size_t j = 0; j < fwd.size(); ++j) {
+    const cv::Point2f d = back[j] - from[fwd[j]];
+    if (!(st2[j] && double(d.x) * d.x + double(d.y) * d.y <= thr2)) result[fwd[j]] = 2;
+  }
+  return result;
 }
 
 void TemporalPhase::checkAppearance(const std::vector<cv::Point2f>& p_prev, const cv::Mat& prev_img,

@@ -36,6 +36,14 @@ class TemporalPhase {
   void run(const PreviousFrame& prev, FrameContext& ctx, std::mt19937& rng);
 
  private:
+  /// KLT of the tracks `idx` from p_prev (in prev_pyr) into ctx.pyr0 from the
+  /// seeds in p_cur (overwritten) on max_level + 1 levels, then the
+  /// forward-backward check. Per entry of idx: 0 kept, 1 lost by KLT or left
+  /// the image, 2 failed the check.
+  std::vector<uint8_t> forwardBackward(const std::vector<cv::Mat>& prev_pyr, const FrameContext& ctx,
+                                       const std::vector<cv::Point2f>& p_prev, std::vector<cv::Point2f>& p_cur,
+                                       const std::vector<size_t>& idx, int max_level) const;
+
   /// Drops tracks whose patch no longer looks like the previous one or the
   /// one at birth (temporal_min_zncc, birth_min_zncc), or that drifted from
   /// their birth patch (birth_align). prev_index: the previous track of each.

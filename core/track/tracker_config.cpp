@@ -53,6 +53,7 @@ TrackerConfig TrackerConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("klt_window_px", c.klt_window_px, 5, 101);
   n.readInRange("patch_window_px", c.patch_window_px, 5, 101);
   n.readInRange("pyramid_levels", c.pyramid_levels, 0, 8);
+  n.readInRange("klt_temporal_levels", c.klt_temporal_levels, 0, 8);
   n.readInRange("klt_max_iterations", c.klt_max_iterations, 1, 1000);
   n.readInRange("klt_epsilon", c.klt_epsilon, 1e-6, 1.0);
   n.readInRange("klt_coarse_epsilon", c.klt_coarse_epsilon, 1e-6, 1.0);

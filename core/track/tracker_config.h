@@ -107,6 +107,11 @@ struct TrackerConfig {
   /// statistics when the window shrinks for speed.
   int patch_window_px = 15;
   int pyramid_levels = 3;  ///< max pyramid level (0 = no pyramid)
+  /// Max pyramid level of the temporal KLT (at most pyramid_levels), seeded by
+  /// the gyro prediction: what is left is the translation's flow, a few pixels.
+  /// A track it loses, or that fails the forward-backward check, is tracked
+  /// again through the whole pyramid. docs/tracker.md, "Speed, fourth pass".
+  int klt_temporal_levels = 1;
   int klt_max_iterations = 30;
   double klt_epsilon = 0.01;  ///< px, stop when the update is smaller
   /// The same on the coarse pyramid levels (px of that level): their result

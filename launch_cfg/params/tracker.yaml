@@ -19,6 +19,7 @@ detect_block_frames: 5      # candidates without a stereo match block their spot
 klt_window_px: 15            # 16 is 0.78x the KLT cost (OpenCV's SIMD) but cost ATE held out: docs/tracker.md, Speed
 patch_window_px: 15          # patches of the appearance tests (ZNCC, birth alignment)
 pyramid_levels: 3
+klt_temporal_levels: 1       # temporal KLT (gyro-seeded) on levels 1-0; lost / forward-backward failures retried on all
 klt_max_iterations: 30
 klt_epsilon: 0.01           # level 0
 klt_coarse_epsilon: 0.01    # levels 1 and up (px of that level); 0.1-0.2 is faster, see docs/tracker.md, Speed

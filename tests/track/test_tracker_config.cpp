@@ -111,6 +111,8 @@ TEST(TrackerConfig, RejectsOutOfRangeAndInconsistentValues) {
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("ransac:\n  confidence: 1.5\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_epipolar_px: -1\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("pyramid_levels: abc\n")), ConfigError);
+  EXPECT_EQ(TrackerConfig::fromYaml(ConfigNode::parse("klt_temporal_levels: 2\n")).klt_temporal_levels, 2);
+  EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("klt_temporal_levels: -1\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_min_zncc: 1.5\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("birth_min_zncc: -0.1\n")), ConfigError);
   EXPECT_THROW(TrackerConfig::fromYaml(ConfigNode::parse("stereo_new_min_zncc: 1.1\n")), ConfigError);

@@ -142,6 +142,45 @@ TEST(TrackerPhases, TemporalFollowsAPureRotationWithAndWithoutThePrior) {
   }
 }
 
+TEST(TrackerPhases, TemporalRetriesWhatItsFewLevelsLoseThroughTheWholePyramid) {
+  // Without a prior the image moves ~25 px: more than KLT on levels 0-1 (klt_temporal_levels, the default)
+  // follows; the tracks it loses are tracked again through the whole pyramid. A pyramid of two levels
+  // alone (nothing to retry on) loses most of them.
+  Rig rig;
+  const Eigen::Matrix3d R = expSO3(Eigen::Vector3d(0.01, 0.05, 0.01));
+  const cv::Mat img_prev = rig.warp(Eigen::Matrix3d::Identity()), img_cur = rig.warp(R);
+  PreviousFrame prev;
+  prev.valid = true;
+  prev.tracks = bornTracks(rig, img_prev);
+  for (size_t i = 0; i < prev.tracks.size(); ++i) prev.tracks[i].id = i + 1;
+  ASSERT_GT(prev.tracks.size(), 150u);
+  ASSERT_LT(rig.config.klt_temporal_levels, rig.config.pyramid_levels);
+  for (const int pyramid_levels : {rig.config.pyramid_levels, rig.config.klt_temporal_levels}) {
+    SCOPED_TRACE(pyramid_levels);
+    TrackerConfig config = rig.config;
+    config.pyramid_levels = pyramid_levels;
+    const Klt klt(config);
+    klt.buildPyramid(img_prev, prev.pyr0, true);
+    std::vector<cv::Mat> pyr0, pyr1;
+    klt.buildPyramid(img_cur, pyr0, true);
+    FrameContext ctx(rig.images(img_cur, 50'000'000, cv::Mat()), 1, pyr0, pyr1);
+    std::mt19937 rng(1);
+    TemporalPhase(rig.calib, config).run(prev, ctx, rng);
+    EXPECT_GT(ctx.stats.prediction_error_px_median, 20.0);
+    size_t good = 0;
+    for (const Track& t : ctx.tracks) {
+      const Eigen::Vector3d b = R * prev.tracks[t.id - 1].xy0.homogeneous();
+      good += (toEigen(t.uv0) - rig.calib.cam0.model.normalizedToPixel(b.head<2>() / b.z())).norm() < 1.0;
+    }
+    if (pyramid_levels > config.klt_temporal_levels) {
+      EXPECT_GT(good, prev.tracks.size() * 3 / 4);
+      EXPECT_GE(good + 2, ctx.tracks.size());  // at most two tracks off
+    } else {
+      EXPECT_LT(good, prev.tracks.size() / 2);
+    }
+  }
+}
+
 TEST(TrackerPhases, TemporalRotationPriorConjugatesTheGyroIntoEachCamera) {
   Rig rig;
   const Eigen::Vector3d w_C0(0.2, 0.9, 0.3);
