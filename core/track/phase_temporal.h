@@ -4,9 +4,10 @@
 //  - rotationPrior(): the bias-compensated gyro integrated between the two
 //    stamps, conjugated by the camera-IMU extrinsics into R_Ccur_Cprev;
 //  - run(): each previous track predicted through the camera model
-//    (undistort -> rotate -> distort), KLT from that seed (on the previous
-//    image rescaled to the current gain in a light ramp), forward-backward
-//    check, two-point RANSAC (temporal_ransac.h), then the appearance tests
+//    (undistort -> rotate -> distort), KLT from that seed on the finest
+//    klt_temporal_levels + 1 levels (on the previous image rescaled to the
+//    current gain in a light ramp), forward-backward check, what they lose
+//    again through the whole pyramid, two-point RANSAC (temporal_ransac.h), then the appearance tests
 //    against the previous patch and the birth patch (ZNCC, birth alignment).
 #include <random>
 #include <vector>
