@@ -16,8 +16,9 @@ bool samplePatch(const cv::Mat& img, const cv::Point2f& p, int r, float* out) {
   const int side = 2 * r + 1;
 #if CV_SIMD128
   // Eight pixels at a time, the same products summed in the same order as the
-  // scalar loop (bit-identical). The last group of a row overlaps the one
-  // before it so that no read goes past pixel x0 + r + 1 (the bounds checked above).
+  // scalar loop (bit-identical). A row's rest is one group of four or eight
+  // that overlaps the group before it, so that no read goes past pixel
+  // x0 + r + 1 (the bounds checked above).
   const cv::v_float32x4 v00 = cv::v_setall_f32(w00), v01 = cv::v_setall_f32(w01), v10 = cv::v_setall_f32(w10),
                         v11 = cv::v_setall_f32(w11);
   const auto toFloat = [](const uint8_t* q, cv::v_float32x4& lo, cv::v_float32x4& hi) {
@@ -26,13 +27,15 @@ bool samplePatch(const cv::Mat& img, const cv::Point2f& p, int r, float* out) {
     lo = cv::v_cvt_f32(cv::v_reinterpret_as_s32(a));
     hi = cv::v_cvt_f32(cv::v_reinterpret_as_s32(b));
   };
+  const auto toFloat4 = [](const uint8_t* q) {
+    return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(q)));
+  };
   if (side >= 8) {
     for (int dy = -r; dy <= r; ++dy) {
       const uint8_t* r0 = img.ptr<uint8_t>(y0 + dy) + (x0 - r);
       const uint8_t* r1 = img.ptr<uint8_t>(y0 + dy + 1) + (x0 - r);
       float* o = out + (dy + r) * side;
-      for (int k = 0;; k += 8) {
-        k = std::min(k, side - 8);
+      const auto eight = [&](int k) {
         cv::v_float32x4 a0, a1, b0, b1, c0, c1, d0, d1;
         toFloat(r0 + k, a0, a1);
         toFloat(r0 + k + 1, b0, b1);
@@ -40,7 +43,15 @@ bool samplePatch(const cv::Mat& img, const cv::Point2f& p, int r, float* out) {
         toFloat(r1 + k + 1, d0, d1);
         cv::v_store(o + k, v00 * a0 + v01 * b0 + v10 * c0 + v11 * d0);
         cv::v_store(o + k + 4, v00 * a1 + v01 * b1 + v10 * c1 + v11 * d1);
-        if (k + 8 >= side) break;
+      };
+      int k = 0;
+      for (; k + 8 <= side; k += 8) eight(k);
+      if (k < side && side - k <= 4) {
+        const int q = side - 4;
+        cv::v_store(o + q, v00 * toFloat4(r0 + q) + v01 * toFloat4(r0 + q + 1) + v10 * toFloat4(r1 + q) +
+                               v11 * toFloat4(r1 + q + 1));
+      } else if (k < side) {
+        eight(side - 8);
       }
     }
     return true;
