@@ -4,9 +4,10 @@
 //  - rotationPrior(): the bias-compensated gyro integrated between the two
 //    stamps, conjugated by the camera-IMU extrinsics into R_Ccur_Cprev;
 //  - run(): each previous track predicted through the camera model
-//    (undistort -> rotate -> distort), KLT from that seed (on the previous
-//    image rescaled to the current gain in a light ramp), forward-backward
-//    check, two-point RANSAC (temporal_ransac.h), then the appearance tests
+//    (undistort -> rotate -> distort), KLT from that seed on the finest
+//    klt_temporal_levels + 1 levels (on the previous image rescaled to the
+//    current gain in a light ramp), forward-backward check, what they lose
+//    again through the whole pyramid, two-point RANSAC (temporal_ransac.h), then the appearance tests
 //    against the previous patch and the birth patch (ZNCC, birth alignment).
 #include <random>
 #include <vector>
@@ -36,6 +37,14 @@ class TemporalPhase {
   void run(const PreviousFrame& prev, FrameContext& ctx, std::mt19937& rng);
 
  private:
+  /// KLT of the tracks `idx` from p_prev (in prev_pyr) into ctx.pyr0 from the
+  /// seeds in p_cur (overwritten) on max_level + 1 levels, then the
+  /// forward-backward check. Per entry of idx: 0 kept, 1 lost by KLT or left
+  /// the image, 2 failed the check.
+  std::vector<uint8_t> forwardBackward(const std::vector<cv::Mat>& prev_pyr, const FrameContext& ctx,
+                                       const std::vector<cv::Point2f>& p_prev, std::vector<cv::Point2f>& p_cur,
+                                       const std::vector<size_t>& idx, int max_level) const;
+
   /// Drops tracks whose patch no longer looks like the previous one or the
   /// one at birth (temporal_min_zncc, birth_min_zncc), or that drifted from
   /// their birth patch (birth_align). prev_index: the previous track of each.
