@@ -199,9 +199,10 @@ struct WorldState {
   Eigen::Vector3d p_G_anchor = Eigen::Vector3d::Zero();  // the IMU at the anchor's frame (rotation centre of yaw)
 };
 
-WorldState worldState(const Problem& pr, const Params& p, const std::optional<WorldAnchor>& anchor, int anchor_k) {
+WorldState worldState(const Problem& pr, const Params& p, const std::optional<WorldAnchor>& anchor, int anchor_k,
+                      int out_k) {
   const Preintegrated pre = pr.preintegrate(p.b_g, p.b_a);
-  const int N = static_cast<int>(pr.t_s.size()) - 1;
+  const int N = out_k;
   const double T = pr.t_s[N];
   const Eigen::Matrix3d R_N = pre.R[N];
   const Eigen::Vector3d p_N = p.v0 * T + 0.5 * p.g * T * T + pre.alpha[N];
@@ -447,8 +448,14 @@ DynamicInitResult DynamicInitializer::solve(const ImuBuffer& imu, const std::opt
   if (!(res.residual_rms <= c.max_residual_rms))
     why << "residual rms " << res.residual_rms << " > " << c.max_residual_rms << "; ";
   if (!(res.condition <= c.max_condition)) why << "condition " << res.condition << " > " << c.max_condition << "; ";
-  // Covariance of the parameters, inflated by the fit and by covariance_scale (errors correlated in time).
-  const Eigen::MatrixXd Sigma = H.inverse() * c.covariance_scale * std::max(1.0, res.residual_rms * res.residual_rms);
+  // Covariance of the parameters: the observations' information deflated by the fit and by covariance_scale
+  // (their errors are correlated in time), the priors' (the last 6 rows: b_g, b_a) as they are; inflating
+  // those too would widen b_a beyond its prior where the window does not observe it.
+  const int n_data = static_cast<int>(e.size()) - 6;
+  const Eigen::MatrixXd H_data = Jp.topRows(n_data).transpose() * Jp.topRows(n_data);
+  const Eigen::MatrixXd H_prior = Jp.bottomRows(6).transpose() * Jp.bottomRows(6);
+  const double inflate = c.covariance_scale * std::max(1.0, res.residual_rms * res.residual_rms);
+  const Eigen::MatrixXd Sigma = (H_data / inflate + H_prior).inverse();
   const double s_bg = std::sqrt(Sigma.diagonal().head<3>().maxCoeff());
   if (!(s_bg <= c.max_gyro_bias_sigma_radps)) why << "gyro bias sigma " << s_bg << " rad/s; ";
   // b_a counts as estimated when the data, not the prior, sets it (posterior sigma below half the prior's).
@@ -462,7 +469,9 @@ DynamicInitResult DynamicInitializer::solve(const ImuBuffer& imu, const std::opt
       if (pr.frame_t_ns[k] == anchor->t_ns) anchor_k = static_cast<int>(k);
   res.anchored = anchor && anchor_k >= 0;
   res.anchor_outside = anchor && anchor_k < 0;
-  const WorldState w = worldState(pr, p, anchor, anchor_k);
+  // The state at the window's first frame (the filter then runs through the window) or at the newest.
+  const int out_k = (c.replay_window && !anchor) ? 0 : static_cast<int>(pr.t_s.size()) - 1;
+  const WorldState w = worldState(pr, p, anchor, anchor_k, out_k);
   const int n = m.dim();
   Eigen::Matrix<double, 15, Eigen::Dynamic> Js(15, n);
   for (int i = 0; i < n; ++i) {
@@ -470,7 +479,7 @@ DynamicInitResult DynamicInitializer::solve(const ImuBuffer& imu, const std::opt
     Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
     d(i) = h;
     const Params q = retract(p, d, m);
-    Js.col(i) = stateDifference(worldState(pr, q, anchor, anchor_k), q, w, p) / h;
+    Js.col(i) = stateDifference(worldState(pr, q, anchor, anchor_k, out_k), q, w, p) / h;
   }
   Eigen::Matrix<double, 15, 15> Ps = Js * Sigma * Js.transpose();
   // Yaw (about G's z, through the anchor's position): the world definition's own sigma.
@@ -500,7 +509,7 @@ DynamicInitResult DynamicInitializer::solve(const ImuBuffer& imu, const std::opt
   if (!why.str().empty()) return refuse("refused: " + why.str());
 
   res.imu = ImuState();
-  res.imu.t_ns = t_end;
+  res.imu.t_ns = pr.frame_t_ns[out_k];
   res.imu.q_C0_I = extrinsics.q_C0_I;
   res.imu.p_I_C0 = extrinsics.p_I_C0;
   res.imu.q_I_G = JplQuaternion::fromRotationMatrix(R_I_G);

@@ -53,7 +53,8 @@ struct DynamicInitResult {
   bool anchored = false;            ///< world frame continued from the anchor at one of the window's frames
   bool anchor_outside = false;      ///< an anchor was given but its frame is not in the window
   double gravity_error_mps2 = 0.0;  ///< | |g| of the linear solve| - g |
-  /// The filter's initial state at the newest frame (stamp imu.t_ns) and its 21x21 covariance, propagated
+  /// The filter's initial state (stamp imu.t_ns: the window's first frame with replay_window and no anchor,
+  /// else the newest) and its 21x21 covariance, propagated
   /// from the alignment's covariance (the solution's quality), plus the yaw and position sigmas of the world
   /// frame definition and the extrinsic sigmas.
   ImuState imu;

@@ -205,6 +205,17 @@ bool Estimator::tryDynamicInitialize(const StillnessReport& still, const std::op
   if (r.speed_mps <= min_speed_mps) return false;
   const bool reinit = reinit_anchor_.has_value();
   startFilter(r.imu, r.P);
+  // A state at the window's first frame (replay_window, first start): the filter runs through the window's
+  // older frames now; the caller processes the newest (the current frame).
+  if (!recent_frames_.empty() && r.imu.t_ns < recent_frames_.back().t_ns) {
+    for (const FeatureFrame& f : recent_frames_) {
+      if (f.t_ns < r.imu.t_ns) continue;
+      // A reset during the replay re-initializes at the newest frame: nothing older is left to process.
+      if (f.t_ns >= recent_frames_.back().t_ns || !initialized_ || f.t_ns < x_.imu.t_ns) break;
+      processFrame(f);
+    }
+    if (!initialized_) return false;
+  }
   if (bias) gyro_bias_.markUsed(bias->t_ns);
   ++status_.dynamic_inits;
   if (reinit) ++status_.reinits_in_motion;
@@ -307,7 +318,14 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
     return std::nullopt;
   }
   const int64_t t = frame.t_ns;
-  if (config_.dynamic_init.enabled) dynamic_.addFrame(frame);
+  if (config_.dynamic_init.enabled) {
+    dynamic_.addFrame(frame);
+    if (config_.dynamic_init.replay_window) {
+      recent_frames_.push_back(frame);
+      while (recent_frames_.front().t_ns < t - toNanoseconds(config_.dynamic_init.window_s + 0.5))
+        recent_frames_.pop_front();
+    }
+  }
   if (!initialized_) {
     tryInitialize(t);
     if (!initialized_) {
@@ -316,6 +334,18 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
       return std::nullopt;
     }
   }
+  std::optional<OdometryEstimate> out = processFrame(frame);
+  if (!out) return out;
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  total_ms_ += ms;
+  status_.last_frame_ms = ms;
+  status_.mean_frame_ms = total_ms_ / static_cast<double>(status_.frames);
+  status_.max_frame_ms = std::max(status_.max_frame_ms, ms);
+  return out;
+}
+
+std::optional<OdometryEstimate> Estimator::processFrame(const FeatureFrame& frame) {
+  const int64_t t = frame.t_ns;
   // The clone is the pose at the frame's IMU time stamp + t_d. The IMU is propagated towards it, but not past
   // the last IMU sample beyond the stamp (a frame is released once the IMU reaches its stamp,
   // pipeline/ordered_inputs.h: a positive t_d would extrapolate the IMU, and the samples arriving next would be
@@ -357,14 +387,7 @@ std::optional<OdometryEstimate> Estimator::addFeatures(const FeatureFrame& frame
   status_.window_size = static_cast<int>(x_.clones.size());
   status_.map_features = static_cast<int>(visual_.features().size());
   resetImuRateState();
-  OdometryEstimate out = toOdometry(x_.imu, prev_imu_);
-
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  total_ms_ += ms;
-  status_.last_frame_ms = ms;
-  status_.mean_frame_ms = total_ms_ / static_cast<double>(status_.frames);
-  status_.max_frame_ms = std::max(status_.max_frame_ms, ms);
-  return out;
+  return toOdometry(x_.imu, prev_imu_);
 }
 
 std::optional<OdometryEstimate> Estimator::imuRatePose() const {

@@ -4,6 +4,7 @@
 // (addFeatures) and an IMU-rate propagated pose (imuRatePose).
 // Deterministic: no threads, no randomness. Bad input (NaN, time going
 // backwards) is rejected and reported in status(); nothing throws at run time.
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -99,6 +100,9 @@ class Estimator {
   /// is accepted and its speed exceeds min_speed_mps. Leaves "dynamic init: <why not>" in status_.message.
   bool tryDynamicInitialize(const StillnessReport& still, const std::optional<GyroBiasEstimate>& bias,
                             double min_speed_mps = -1.0);
+  /// Propagation to the frame, its clone, the visual update and the health check (the initialized path of
+  /// addFeatures; also the replay of the window's frames after a dynamic start).
+  std::optional<OdometryEstimate> processFrame(const FeatureFrame& frame);
   void rememberGoodState();
   void resetImuRateState();
   /// The IMU time of a frame stamped t_ns: t_ns + the current t_d (estimate or configured value).
@@ -112,6 +116,7 @@ class Estimator {
   Eigen::Vector3d g_G_;
   VisualUpdater visual_;                      ///< owns the feature tracks
   DynamicInitializer dynamic_;                ///< the last frames' stereo points (fed only when dynamic_init.enabled)
+  std::deque<FeatureFrame> recent_frames_;    ///< the last window_s + 0.5 s of frames (dynamic_init.replay_window)
   std::optional<WorldAnchor> last_good_;      ///< pose after the last healthy frame
   std::optional<WorldAnchor> reinit_anchor_;  ///< where a pending re-initialization continues the world frame
   bool moving_by_vision_ = false;             ///< the last alignment was refused for constant velocity at speed

@@ -47,6 +47,7 @@ DynamicInitConfig DynamicInitConfig::fromYaml(const ConfigNode& n) {
   n.readInRange("min_acc_excitation_mps2", c.min_acc_excitation_mps2, 0.0, 10.0);
   n.read("refuse_constant_velocity", c.refuse_constant_velocity);
   n.readInRange("covariance_scale", c.covariance_scale, 1.0, 1e4);
+  n.read("replay_window", c.replay_window);
   n.finish();
   return c;
 }

@@ -48,6 +48,10 @@ struct DynamicInitConfig {
   double max_still_speed_mps = 0.05;  ///< still by the IMU but the alignment's speed above this: dynamic, not static
   bool refuse_constant_velocity = false;  ///< true: refuse such a window instead of flagging it
   double covariance_scale = 4.0;          ///< the solution's covariance is inflated by this (time-correlated errors)
+  /// true: the filter starts at the window's first frame and runs through the window's frames before its first
+  /// output (its tracks and clones then cover the window); false: it starts at the newest frame. A first
+  /// start only: a re-initialization in motion starts at the newest frame.
+  bool replay_window = true;
 
   static DynamicInitConfig fromYaml(const ConfigNode& node);
 };

@@ -79,6 +79,7 @@ dynamic_init:
   max_still_speed_mps: 0.05
   refuse_constant_velocity: false
   covariance_scale: 4.0
+  replay_window: true   # the filter starts at the window's first frame and runs through its frames (first start)
 
 # Gyro-bias corrector (core/bias) fusion: off | initial | continuous
 gyro_bias_fusion: initial

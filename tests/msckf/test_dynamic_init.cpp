@@ -14,9 +14,12 @@
 namespace lmsckf::msckf {
 namespace {
 
+// The alignment's own answer at the first output: without the replay of the window (ReplayWindow* below), the
+// first output is the initializer's state at the newest frame.
 MsckfConfig dynamicConfig() {
   MsckfConfig c;
   c.dynamic_init.enabled = true;
+  c.dynamic_init.replay_window = false;
   return c;
 }
 
@@ -131,6 +134,26 @@ TEST(MsckfDynamicInit, FastRotation) {
   EXPECT_LT(r.bg_err_radps, 0.005);
   EXPECT_LT(r.max_pos_err_m, 0.1);
   EXPECT_EQ(r.status.divergences, 0);
+}
+
+// replay_window (the default): the filter starts at the window's first frame and runs through the window's
+// frames before its first output, at the same frame as without the replay; its clones then cover the window.
+TEST(MsckfDynamicInit, ReplayWindowStartsAtTheFirstFrameAndOutputsAtTheSameFrame) {
+  const test::SimConfig sc = inMotion(8.0);
+  MsckfConfig on = dynamicConfig();
+  on.dynamic_init.replay_window = true;
+  EXPECT_TRUE(MsckfConfig().dynamic_init.replay_window);
+  const DynRun r_on = runDynamic(sc, on), r_off = runDynamic(sc);
+  print("replay on", r_on);
+  ASSERT_TRUE(r_on.initialized) << r_on.status.message;
+  ASSERT_TRUE(r_off.initialized);
+  EXPECT_DOUBLE_EQ(r_on.init_after_s, r_off.init_after_s);
+  EXPECT_EQ(r_on.at_init.init_mode, "dynamic");
+  EXPECT_EQ(r_off.at_init.window_size, 1);
+  EXPECT_GE(r_on.at_init.window_size, 10);  // the window's ~19 frames, less those the window size limit drops
+  EXPECT_LT(r_on.tilt_err_rad, 0.01);
+  EXPECT_LT(r_on.max_pos_err_m, 0.08);
+  EXPECT_EQ(r_on.status.divergences, 0);
 }
 
 TEST(MsckfDynamicInit, PureTranslationFixesTheAccBias) {
