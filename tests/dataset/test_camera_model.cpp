@@ -6,6 +6,7 @@
 #include <random>
 
 #include "dataset/calibration.h"
+#include "synth/random.h"
 
 namespace lmsckf {
 namespace {
@@ -16,7 +17,8 @@ std::vector<Eigen::Vector3d> randomPointsInView(int n, unsigned seed) {
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i < n; ++i) {
     const double depth = z(rng);
-    pts.emplace_back(xy(rng) * depth, xy(rng) * 0.6 * depth, depth);
+    const double y = xy(rng) * 0.6 * depth;  // y before x: see synth::drawVector3
+    pts.emplace_back(xy(rng) * depth, y, depth);
   }
   return pts;
 }

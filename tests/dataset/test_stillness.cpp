@@ -5,6 +5,7 @@
 #include <random>
 
 #include "common/stillness.h"
+#include "synth/random.h"
 
 namespace lmsckf {
 namespace {
@@ -16,6 +17,7 @@ constexpr double kG = 9.81;
 ImuBuffer makeImu(double duration_s, double noise, double vibration_mps2, double rate_radps, double tilt_rate_radps) {
   std::mt19937 rng(7);
   std::normal_distribution<double> n01;
+  const auto draw = [&] { return n01(rng); };
   ImuBuffer buf;
   for (int i = 0; i * 0.005 < duration_s; ++i) {
     const double t = i * 0.005;
@@ -23,10 +25,9 @@ ImuBuffer makeImu(double duration_s, double noise, double vibration_mps2, double
     s.t_ns = toNanoseconds(t);
     const double tilt = tilt_rate_radps * t;  // slow rotation about y: the gravity direction moves
     s.acc_mps2 = kG * Eigen::Vector3d(std::cos(tilt), 0.0, std::sin(tilt));
-    s.acc_mps2 += Eigen::Vector3d(n01(rng), n01(rng), n01(rng)) * noise;
+    s.acc_mps2 += synth::drawVector3(draw) * noise;
     s.acc_mps2.y() += vibration_mps2 * std::sin(2.0 * M_PI * 40.0 * t);
-    s.gyro_radps =
-        Eigen::Vector3d(0.0, tilt_rate_radps, rate_radps) + Eigen::Vector3d(n01(rng), n01(rng), n01(rng)) * 0.002;
+    s.gyro_radps = Eigen::Vector3d(0.0, tilt_rate_radps, rate_radps) + synth::drawVector3(draw) * 0.002;
     buf.add(s);
   }
   return buf;

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "eval/trajectory.h"
+#include "synth/random.h"
 
 namespace lmsckf::eval::test {
 
@@ -39,7 +40,7 @@ inline Trajectory transformed(const Trajectory& gt, const Eigen::Matrix3d& R, co
 inline void addSphericalNoise(Trajectory& t, double radius_m, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
-  for (StampedPose& p : t) p.p_W_B += radius_m * Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  for (StampedPose& p : t) p.p_W_B += radius_m * synth::drawVector3([&] { return n(rng); }).normalized();
 }
 
 }  // namespace lmsckf::eval::test

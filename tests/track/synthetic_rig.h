@@ -32,7 +32,8 @@ inline cv::Mat proceduralTexture(int width, int height, unsigned seed) {
   cv::Mat img(height, width, CV_8UC1, cv::Scalar(110));
   std::uniform_int_distribution<int> ux(0, width - 1), uy(0, height - 1), ug(0, 255), ur(3, 18);
   for (int k = 0; k < 1500; ++k) {
-    const cv::Point c(ux(rng), uy(rng));
+    const int y = uy(rng);  // y before x: see synth::drawVector2
+    const cv::Point c(ux(rng), y);
     const int r = ur(rng);
     if (k % 2)
       cv::circle(img, c, r, cv::Scalar(ug(rng)), cv::FILLED);

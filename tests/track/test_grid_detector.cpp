@@ -70,8 +70,13 @@ TEST(GridDetector, TakesTheCornersOfOneSearchAtTheConfiguredThreshold) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(0.f, 751.f), v(0.f, 479.f);
   std::vector<cv::Point2f> existing, blocked;
-  for (int i = 0; i < 40; ++i) existing.emplace_back(u(rng), v(rng));
-  for (int i = 0; i < 20; ++i) blocked.emplace_back(u(rng), v(rng));
+  // y first, then x (gcc's order of the former emplace_back(u(rng), v(rng)): see synth::drawVector2).
+  const auto draw = [&] {
+    const float y = v(rng);
+    return cv::Point2f(u(rng), y);
+  };
+  for (int i = 0; i < 40; ++i) existing.push_back(draw());
+  for (int i = 0; i < 20; ++i) blocked.push_back(draw());
 
   for (const int threshold : {5, 10, 20, 40}) {
     TrackerConfig cfg;

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "common/math.h"
+#include "synth/random.h"
 #include "track/landmark_check.h"
 
 using lmsckf::expSO3;
@@ -29,7 +30,8 @@ struct Flight {
     std::uniform_real_distribution<double> u(-0.5, 0.5), uz(1.5, 6.0);
     for (int i = 0; i < n; ++i) {
       const double z = uz(rng);
-      points_W.emplace_back(u(rng) * z, u(rng) * 0.7 * z, z);
+      const double y = u(rng) * 0.7 * z;  // y before x: see synth::drawVector3
+      points_W.emplace_back(u(rng) * z, y, z);
     }
   }
   /// Camera k: moves sideways and forward (5 cm/frame) while turning.
@@ -44,9 +46,10 @@ struct Flight {
     const Eigen::Vector3d q = R_C1_C0 * p_C + t_C1_C0;
     LandmarkObservation o;
     o.id = id;
-    o.xy0 = p_C.head<2>() / p_C.z() + Eigen::Vector2d(n(rng), n(rng));
+    const auto draw = [&] { return n(rng); };
+    o.xy0 = p_C.head<2>() / p_C.z() + lmsckf::synth::drawVector2(draw);
     o.has_cam1 = true;
-    o.xy1 = q.head<2>() / q.z() + Eigen::Vector2d(n(rng), n(rng));
+    o.xy1 = q.head<2>() / q.z() + lmsckf::synth::drawVector2(draw);
     o.depth_m = p_C.z();  // the tracker's stereo depth (its noise enters through xy0/xy1)
     return o;
   }

@@ -212,7 +212,11 @@ TEST(TrackerPhases, LandmarksEndTracksThatLeaveTheirPoint) {
   std::mt19937 gen(5);
   std::uniform_real_distribution<double> u(-0.6, 0.6), z(2.0, 4.0);
   std::vector<Eigen::Vector3d> p_C0(40);
-  for (auto& p : p_C0) p = Eigen::Vector3d(u(gen), u(gen) * 0.6, z(gen));
+  for (auto& p : p_C0) {
+    const double depth_m = z(gen);  // z, y, x: see synth::drawVector3
+    const double y = u(gen) * 0.6;
+    p = Eigen::Vector3d(u(gen), y, depth_m);
+  }
   const double f = rig.calib.cam0.model.fu();
   auto observe = [&](FrameContext& ctx) {
     for (size_t i = 0; i < p_C0.size(); ++i) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "common/math.h"
+#include "synth/random.h"
 #include "track/two_point_ransac.h"
 
 using lmsckf::track::twoPointRansac;
@@ -21,13 +22,17 @@ Scene makeScene(const Eigen::Matrix3d& R_cur_prev, const Eigen::Vector3d& t_cur_
   Scene s;
   for (int i = 0; i < n; ++i) {
     const double z = uz(rng);
-    const Eigen::Vector3d p_prev(ux(rng) * z, ux(rng) * 0.7 * z, z);
+    const double y = ux(rng) * 0.7 * z;  // y before x: see synth::drawVector3
+    const Eigen::Vector3d p_prev(ux(rng) * z, y, z);
     const Eigen::Vector3d p_cur = R_cur_prev * p_prev + t_cur_prev;
     Eigen::Vector2d a = p_prev.head<2>() / p_prev.z(), b = p_cur.head<2>() / p_cur.z();
-    a += Eigen::Vector2d(noise(rng), noise(rng));
-    b += Eigen::Vector2d(noise(rng), noise(rng));
+    a += lmsckf::synth::drawVector2([&] { return noise(rng); });
+    b += lmsckf::synth::drawVector2([&] { return noise(rng); });
     const bool out = i < int(outlier_share * n);
-    if (out) b += Eigen::Vector2d(sign(rng), sign(rng)).normalized() * uo(rng) / 460.0;  // 8-40 px off
+    if (out) {
+      const double off_px = uo(rng);  // 8-40 px off, drawn before the direction
+      b += lmsckf::synth::drawVector2([&] { return sign(rng); }).normalized() * off_px / 460.0;
+    }
     s.x_prev.push_back(a);
     s.x_cur.push_back(b);
     s.outlier.push_back(out);
