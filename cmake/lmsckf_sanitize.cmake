@@ -41,11 +41,14 @@ endif()
 # target as one translation unit. These files define a file-local helper under a name that another file of the
 # same binary also uses, so they are compiled on their own (paths relative to the source root).
 set(LMSCKF_UNITY_SKIP
+  core/synth/hold_still.cpp                   # kPi (builtin_trajectories.cpp)
   tests/dataset/test_calibration_sources.cpp  # excerpt() (test_euroc_reader.cpp)
   tests/enhance/test_noise_aware.cpp          # withMode() (test_stereo_enhancer.cpp)
+  tests/dds/test_status_ready.cpp             # shmOnly() (test_peer_monitor.cpp)
   tests/msckf/test_state.cpp                  # Scene, makeScene() (test_jacobians.cpp)
   tests/msckf/test_dynamic_init.cpp           # print() (test_filter.cpp)
   tests/pipeline/test_input_guard.cpp         # imu() (test_ordered_inputs.cpp)
+  tests/synth/test_hold_still.cpp             # clipConfig() (test_generate.cpp)
 )
 # Called once every target exists (top-level CMakeLists.txt). A source file's properties belong to the directory
 # that made its target, which is the file's own folder here.
