@@ -77,8 +77,8 @@ FastHomomorphic::FastHomomorphic(const HomomorphicParams& p) : p_(p) {
   // code = (rH L - k LP - h_min) * scale, rounded: lut_code_ holds the part
   // that depends on the pixel, the low-pass part is subtracted per pixel.
   for (int i = 0; i < 256; ++i) lut_code_[i] = static_cast<float>((p_.r_h * lut_log_[i] - h_min_) * code_scale_ + 0.5);
-  lut_code16_.resize(256 * kBlurScale);
-  for (int i = 0; i < 256 * kBlurScale; ++i)
+  lut_code16_.resize(kBlurMax + 1);
+  for (int i = 0; i <= kBlurMax; ++i)
     lut_code16_[i] =
         static_cast<float>((p_.r_h * std::log1p(static_cast<double>(i) / kBlurScale) - h_min_) * code_scale_ + 0.5);
 }

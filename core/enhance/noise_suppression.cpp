@@ -189,7 +189,7 @@ BandingStats BandingRemoval::apply(cv::Mat& img16, int window_px, double noise_g
   for (int y = 0; y < rows; ++y) {
     uint16_t* p = img16.ptr<uint16_t>(y);
     const int r = row_off_[size_t(y)];
-    for (int x = 0; x < cols; ++x) p[x] = static_cast<uint16_t>(std::clamp(int(p[x]) - r - co[x], 0, 65535));
+    for (int x = 0; x < cols; ++x) p[x] = static_cast<uint16_t>(std::clamp(int(p[x]) - r - co[x], 0, kBlurMax));
   }
   return st;
 }

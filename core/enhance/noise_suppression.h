@@ -19,6 +19,9 @@ namespace lmsckf::enhance {
 
 /// Fixed-point scale of the blurred images (value = kBlurScale x grey level).
 constexpr int kBlurScale = 16;
+/// Largest value of a fixed-point image: the 16-bit tables of the homomorphic filter (FastHomomorphic) cover
+/// [0, 256 x kBlurScale).
+constexpr int kBlurMax = 256 * kBlurScale - 1;
 
 /// Blur that a white noise of `sigma_log` needs to fall to `target` (2D
 /// Gaussian blur of sigma s divides white noise by 2 sqrt(pi) s); 0 when it is
@@ -62,7 +65,8 @@ struct BandingStats {
 /// of the row does not become an offset of the whole row; likewise for columns. Both are subtracted (clamped at 0),
 /// shrunk by the Wiener factor their estimation noise (noise_grey^2 / samples) leaves, so that a sensor without
 /// banding is left nearly as it is. noise_grey: the white noise of img16 in grey levels; deviations are clipped to
-/// +-clip_factor x noise_grey. Images smaller than 2 window_px + 1 are left as they are. window_px >= 1,
+/// +-clip_factor x noise_grey; results are clamped to [0, kBlurMax]. Images smaller than 2 window_px + 1 are left as
+/// they are. window_px >= 1,
 /// noise_grey > 0, clip_factor > 0; CV_Assert otherwise. Reuses its buffers; not thread-safe.
 class BandingRemoval {
  public:

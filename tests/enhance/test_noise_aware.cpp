@@ -189,6 +189,22 @@ TEST(BandingRemoval, RemovesRowAndColumnOffsetsAndKeepsTheScene) {
   EXPECT_LE(cv::norm(clean, before, cv::NORM_INF), 1.0);  // at most one sixteenth of a grey level
 }
 
+TEST(BandingRemoval, StaysInsideTheFixedPointRangeNextToWhite) {
+  // White (255 x 16) beside dark rows: a row darker than its neighbours gets a negative offset, i.e. is raised;
+  // its white pixels must stay at most kBlurMax, the end of the homomorphic filter's 16-bit tables.
+  const int rows = 120, cols = 160;
+  cv::Mat img16(rows, cols, CV_16UC1, cv::Scalar(40 * kBlurScale));
+  img16.colRange(0, 40).setTo(255 * kBlurScale);
+  for (int y = 1; y < rows; y += 4) img16.row(y).colRange(40, cols).setTo(30 * kBlurScale);
+  BandingRemoval banding;
+  const BandingStats st = banding.apply(img16, 8, 0.5, 20.0);
+  EXPECT_GT(st.row_sigma, 1.0);
+  double lo = 0.0, hi = 0.0;
+  cv::minMaxLoc(img16, &lo, &hi);
+  EXPECT_EQ(hi, double(kBlurMax));  // raised, then clamped
+  EXPECT_GE(lo, 0.0);
+}
+
 TEST(NoiseAware, DestripingBringsABandedDarkPairCloserToItsUnbandedOutput) {
   // The dark pair of the issue, and the same pair with row and column banding added
   // (0.7 grey each, the REPORT camera's class): with destripe on, the enhanced banded
