@@ -47,7 +47,8 @@ case "$kind" in
     ;;
   tsan)
     tree=build-tsan
-    flags=(-DLMSCKF_SANITIZE=thread)
+    # Unity build as in asan-ci: the tree is most of the project (test_graph runs every component).
+    flags=(-DLMSCKF_SANITIZE=thread -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=0)
     targets=(test_dds test_graph)
     ctest_args=()
     ;;
