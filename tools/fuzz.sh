@@ -63,6 +63,12 @@ fuzz_one() {
     -print_final_stats=1 -artifact_prefix="$work/" "$work/corpus" "tests/fuzz/corpus/$t" > "$work/log.txt" 2>&1
   rc=$?
   set -e
+  # Fork mode may end with the exit code of its last job: 71 (out of memory) or 70 (timeout), the ignored known
+  # limitation above, when the time ran out right after such a job. Not a finding unless the log has one.
+  if [ "$t" = rosbag ] && { [ $rc -eq 70 ] || [ $rc -eq 71 ]; } &&
+    ! grep -qE 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer: deadly)|runtime error|crash-' "$work/log.txt"; then
+    rc=0
+  fi
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt" | tail -1)
   [ -z "$execs" ] && execs=$(sed -n 's/^#\([0-9]*\).*/\1/p' "$work/log.txt" | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$work/log.txt" | tail -1 || true)
