@@ -151,8 +151,10 @@ Scene Scene::build(const std::vector<Eigen::Vector3d>& path_W, const SceneConfig
   for (int ix = 0; ix < nx; ++ix) {
     for (int iy = 0; iy < ny; ++iy) {
       PointLight l;
-      l.p_W = Eigen::Vector3d(lo.x() + (ix + 0.5 + uniform(rng, -0.25, 0.25)) * (hi.x() - lo.x()) / nx,
-                              lo.y() + (iy + 0.5 + uniform(rng, -0.25, 0.25)) * (hi.y() - lo.y()) / ny, hi.z() - 0.25);
+      const double jitter_y = uniform(rng, -0.25, 0.25);  // y first, then x: see drawVector3
+      const double jitter_x = uniform(rng, -0.25, 0.25);
+      l.p_W = Eigen::Vector3d(lo.x() + (ix + 0.5 + jitter_x) * (hi.x() - lo.x()) / nx,
+                              lo.y() + (iy + 0.5 + jitter_y) * (hi.y() - lo.y()) / ny, hi.z() - 0.25);
       l.intensity = uniform(rng, 0.4, 1.4);
       l.falloff_m = uniform(rng, 2.0, 3.5);
       sc.lights_.push_back(l);
