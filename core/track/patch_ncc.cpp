@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <opencv2/core/hal/intrin.hpp>
 
 namespace lmsckf::track {
@@ -28,7 +30,15 @@ bool samplePatch(const cv::Mat& img, const cv::Point2f& p, int r, float* out) {
     hi = cv::v_cvt_f32(cv::v_reinterpret_as_s32(b));
   };
   const auto toFloat4 = [](const uint8_t* q) {
-    return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(q)));
+    // Four bytes through memcpy: cv::v_load_expand_q reads them as an int at any
+    // address (a misaligned load, undefined behaviour that UBSan reports).
+    uint32_t w = 0;
+    std::memcpy(&w, q, sizeof w);
+    cv::v_uint16x8 lo16, hi16;
+    cv::v_expand(cv::v_reinterpret_as_u8(cv::v_setall_u32(w)), lo16, hi16);
+    cv::v_uint32x4 lo32, hi32;
+    cv::v_expand(lo16, lo32, hi32);
+    return cv::v_cvt_f32(cv::v_reinterpret_as_s32(lo32));
   };
   if (side >= 8) {
     for (int dy = -r; dy <= r; ++dy) {
